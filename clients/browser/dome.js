@@ -1,0 +1,71 @@
+// The dome viewer the browser test drives: three.js, camera at the dome centre, no tone
+// mapping, sRGB output. window.domeLoad(url) loads a .glb; window.domeView(view) renders one
+// view and returns the RGBA bytes at the requested pixels and the world ray of each pixel.
+import * as THREE from 'three';
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+
+const BACKGROUND = [255, 0, 255]; // sentinel: any pixel not covered by the dome shows magenta
+
+let renderer, scene, camera, size;
+
+function init(w, h) {
+  const canvas = document.createElement('canvas');
+  canvas.width = w; canvas.height = h;
+  document.body.appendChild(canvas);
+  const gl = canvas.getContext('webgl2', { antialias: false, preserveDrawingBuffer: true, alpha: false });
+  if (!gl) throw new Error('WebGL2 unavailable in this browser (no context)');
+  renderer = new THREE.WebGLRenderer({ canvas, context: gl, antialias: false, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(1);
+  renderer.setSize(w, h, false);
+  renderer.outputColorSpace = THREE.SRGBColorSpace;
+  renderer.toneMapping = THREE.NoToneMapping;
+  scene = new THREE.Scene();
+  scene.background = new THREE.Color().setRGB(...BACKGROUND.map((c) => c / 255), THREE.SRGBColorSpace);
+  size = [w, h];
+  const dbg = gl.getExtension('WEBGL_debug_renderer_info');
+  return {
+    version: gl.getParameter(gl.VERSION),
+    renderer: dbg ? gl.getParameter(dbg.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER),
+    vendor: dbg ? gl.getParameter(dbg.UNMASKED_VENDOR_WEBGL) : gl.getParameter(gl.VENDOR),
+    three: THREE.REVISION,
+  };
+}
+
+window.domeLoad = async function (url, w, h) {
+  const info = renderer ? null : init(w, h);
+  for (const o of [...scene.children]) scene.remove(o);
+  const gltf = await new GLTFLoader().loadAsync(url);
+  scene.add(gltf.scene);
+  let mesh = null;
+  gltf.scene.traverse((o) => { if (o.isMesh) mesh = o; });
+  const m = mesh.material;
+  return {
+    info,
+    material: { type: m.type, vertexColors: m.vertexColors, hasMap: !!m.map, mapColorSpace: m.map ? m.map.colorSpace : null, side: m.side, hasColorAttr: !!mesh.geometry.attributes.color },
+    background: BACKGROUND,
+  };
+};
+
+window.domeView = function (view) {
+  const [w, h] = size;
+  camera = new THREE.PerspectiveCamera(view.fov, w / h, view.near, view.far);
+  camera.position.set(0, 0, 0);
+  camera.up.set(...view.up);
+  camera.lookAt(new THREE.Vector3(...view.target));
+  camera.updateMatrixWorld(true);
+  renderer.render(scene, camera);
+  const gl = renderer.getContext();
+  const buf = new Uint8Array(w * h * 4);
+  gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, buf);
+  const out = [];
+  for (const [px, py] of view.samples) {
+    // px, py: image coordinates, origin top-left; GL rows start at the bottom.
+    const o = ((h - 1 - py) * w + px) * 4;
+    const ndc = new THREE.Vector3(((px + 0.5) / w) * 2 - 1, 1 - ((py + 0.5) / h) * 2, 0.5);
+    const d = ndc.unproject(camera).sub(camera.position).normalize();
+    out.push({ px, py, rgba: [buf[o], buf[o + 1], buf[o + 2], buf[o + 3]], dir: [d.x, d.y, d.z] });
+  }
+  return out;
+};
+
+window.domeReady = true;

@@ -1,0 +1,251 @@
+#!/usr/bin/env node
+// A real browser: Debian's headless Chromium (driven by playwright-core) renders each .glb with
+// three.js from inside the dome, and the pixels are compared with the file's own colours.
+//
+//   node browser_test.mjs [--shots DIR] [--timeout SECONDS] FILE.glb [FILE.glb ...]
+//
+// Serves clients/browser/ (the page), three's build/ and examples/jsm/ (via an import map) and
+// the given .glb files from a Node http server on 127.0.0.1 (ephemeral port, closed at the end;
+// the whole run is killed after --timeout, default 240 s). Chromium: /usr/bin/chromium (or
+// $CHROMIUM), a fresh --user-data-dir, no network beyond loopback.
+//
+// Per file, two views from the dome centre, 257×257 px (odd, so the centre pixel's centre is
+// the view axis), fov 60°, NoToneMapping, outputColorSpace = SRGBColorSpace:
+//   zenith  — looking straight up (north at the top of the image);
+//   horizon — looking toward the sun's azimuth (extras.sun_azimuth_deg), 10° above the horizon,
+//             so the lower third of the image is below the horizon.
+// For a 9×9 grid of pixels plus the centre, three's camera gives the pixel's ray; the test
+// intersects that ray with the file's triangles (its own float64 code, lib/glb.mjs) and
+// interpolates COLOR_0 (linear) with the hit's barycentrics — what the rasterizer does — then
+// sRGB-encodes (IEC 61966-2-1). Textured files: the hit's interpolated TEXCOORD_0 samples the
+// file's decoded PNG bilinearly in linear light (three uploads it as sRGB8, so the GPU filters
+// in linear). Rays below the horizon must show the magenta background; rays within 0.5° of the
+// horizon edge are skipped (pixel coverage there is a rasterization detail).
+// Tolerances (8-bit sRGB, per channel): zenith centre pixel ±3 (the zenith is the vertex with
+// the largest y: its COLOR_0 is also compared directly), other samples ±3 for vertex colours,
+// ±6 for textures (bilinear vs the GPU's filtering/mip selection). The screenshot of the
+// canvas must agree with gl.readPixels within ±1 at the centre. If WebGL is unavailable the
+// test fails loudly.
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import http from 'node:http';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { readGlb, readDome, readBufferView, rayHit, zenithVertex, srgbEncode, linearToSrgb8 } from './lib/glb.mjs';
+import { decodePng } from './lib/png.mjs';
+
+const HERE = path.dirname(fileURLToPath(import.meta.url));
+const args = process.argv.slice(2);
+let shots = path.resolve(HERE, '..', 'out');
+let timeoutS = 240;
+let zenithTilt = 0; // degrees, diagnostics only
+const files = [];
+for (let i = 0; i < args.length; i++) {
+  if (args[i] === '--shots') shots = path.resolve(args[++i]);
+  else if (args[i] === '--timeout') timeoutS = Number(args[++i]);
+  else if (args[i] === '--zenith-tilt') zenithTilt = Number(args[++i]);
+  else if (args[i].startsWith('--')) { console.error(`browser_test.mjs: unknown flag ${args[i]}`); process.exit(2); }
+  else files.push(path.resolve(args[i]));
+}
+if (!files.length) { console.error('usage: node browser_test.mjs [--shots DIR] FILE.glb...'); process.exit(2); }
+
+const W = 257, H = 257, FOV = 60;
+const TOL_ZENITH = 3, TOL_VERTEX = 3, TOL_TEXTURE = 6, HORIZON_SKIP_DEG = 0.5;
+const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic',
+  // Chromium ≥ 137 no longer falls back to SwiftShader for WebGL by itself when the GPU is
+  // disabled; this flag opts in to the software (SwiftShader) WebGL we want in CI.
+  '--enable-unsafe-swiftshader',
+  `--use-angle=${process.env.DOMEGEN_ANGLE || 'swiftshader'}`, '--force-color-profile=srgb'];
+
+// ---------- static server (127.0.0.1, ephemeral port) ----------
+const ROOTS = {
+  '/browser/': path.join(HERE, 'browser'),
+  '/three/build/': path.join(HERE, 'node_modules', 'three', 'build'),
+  '/three/examples/jsm/': path.join(HERE, 'node_modules', 'three', 'examples', 'jsm'),
+};
+const TYPES = { '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.mjs': 'text/javascript; charset=utf-8', '.glb': 'model/gltf-binary', '.png': 'image/png' };
+const served = [];
+const server = http.createServer((req, res) => {
+  const url = new URL(req.url, 'http://127.0.0.1');
+  let file = null;
+  if (url.pathname === '/' || url.pathname === '/index.html') file = path.join(HERE, 'browser', 'index.html');
+  else if (url.pathname.startsWith('/glb/')) file = files[parseInt(url.pathname.slice(5), 10)] ?? null;
+  else for (const [prefix, root] of Object.entries(ROOTS)) {
+    if (url.pathname.startsWith(prefix)) {
+      const p = path.resolve(root, '.' + decodeURIComponent(url.pathname.slice(prefix.length - 1)));
+      if (p.startsWith(root + path.sep)) file = p;
+    }
+  }
+  served.push(url.pathname);
+  if (!file || !fs.existsSync(file) || !fs.statSync(file).isFile()) { res.writeHead(404); res.end('not found'); return; }
+  res.writeHead(200, { 'content-type': TYPES[path.extname(file)] || 'application/octet-stream', 'cache-control': 'no-store' });
+  fs.createReadStream(file).pipe(res);
+});
+
+let browserContext = null;
+let userDataDir = null;
+const hardTimer = setTimeout(async () => {
+  console.log(`FAIL browser_test: hard timeout after ${timeoutS} s`);
+  try { if (browserContext) await browserContext.close(); } catch {}
+  process.exit(1);
+}, timeoutS * 1000);
+
+// ---------- expectations from the file itself ----------
+function textureSampler(file, dome) {
+  const tex = file.json.textures[dome.material.pbrMetallicRoughness.baseColorTexture.index];
+  const img = decodePng(readBufferView(file, file.json.images[tex.source].bufferView));
+  const sampler = tex.sampler !== undefined ? file.json.samplers[tex.sampler] : {};
+  const lin = new Float64Array(img.width * img.height * 3);
+  const dec = (c) => { c /= 255; return c <= 0.04045 ? c / 12.92 : Math.pow((c + 0.055) / 1.055, 2.4); };
+  for (let i = 0; i < img.width * img.height; i++) for (let k = 0; k < 3; k++) lin[i * 3 + k] = dec(img.data[i * 4 + k]);
+  const wrap = (mode, i, n) => {
+    if (mode === 33071) return Math.min(n - 1, Math.max(0, i));
+    if (mode === 33648) { const p = ((i % (2 * n)) + 2 * n) % (2 * n); return p < n ? p : 2 * n - 1 - p; }
+    return ((i % n) + n) % n; // 10497 REPEAT (default)
+  };
+  const ws = sampler.wrapS ?? 10497, wt = sampler.wrapT ?? 10497;
+  return {
+    img, sampler,
+    sample(u, v) { // glTF: v = 0 is the first (top) row of the image; three uses flipY = false
+      const x = u * img.width - 0.5, y = v * img.height - 0.5;
+      const x0 = Math.floor(x), y0 = Math.floor(y), fx = x - x0, fy = y - y0;
+      const out = [0, 0, 0];
+      for (const [dx, dy, wgt] of [[0, 0, (1 - fx) * (1 - fy)], [1, 0, fx * (1 - fy)], [0, 1, (1 - fx) * fy], [1, 1, fx * fy]]) {
+        const t = (wrap(wt, y0 + dy, img.height) * img.width + wrap(ws, x0 + dx, img.width)) * 3;
+        for (let k = 0; k < 3; k++) out[k] += wgt * lin[t + k];
+      }
+      return out;
+    },
+  };
+}
+
+function expected(dome, tex, dir) {
+  const elevDeg = (Math.asin(Math.max(-1, Math.min(1, dir[1]))) * 180) / Math.PI;
+  if (elevDeg < -HORIZON_SKIP_DEG) return { kind: 'background' };
+  if (Math.abs(elevDeg) <= HORIZON_SKIP_DEG) return { kind: 'skip' };
+  const hit = rayHit(dome.positions, dome.indices, dir);
+  if (!hit) return { kind: 'background' };
+  const vi = [0, 1, 2].map((j) => dome.indices[hit.tri * 3 + j]);
+  if (tex) {
+    let u = 0, v = 0;
+    vi.forEach((k, j) => { u += hit.bary[j] * dome.uvs[k][0]; v += hit.bary[j] * dome.uvs[k][1]; });
+    return { kind: 'texture', srgb: linearToSrgb8(tex.sample(u, v)), uv: [u, v] };
+  }
+  const c = [0, 0, 0];
+  vi.forEach((k, j) => { for (let ch = 0; ch < 3; ch++) c[ch] += hit.bary[j] * dome.colors[k][ch]; });
+  return { kind: 'vertex', srgb: linearToSrgb8(c) };
+}
+
+// ---------- run ----------
+let failed = false;
+const summary = [];
+try {
+  await new Promise((r) => server.listen(0, '127.0.0.1', r));
+  const port = server.address().port;
+  userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'domegen-chromium-'));
+  browserContext = await chromium.launchPersistentContext(userDataDir, {
+    executablePath: CHROMIUM, headless: true, args: CHROMIUM_ARGS, viewport: { width: W + 20, height: H + 20 }, deviceScaleFactor: 1,
+  });
+  const page = browserContext.pages()[0] || (await browserContext.newPage());
+  page.setDefaultTimeout(60000);
+  const pageErrors = [];
+  page.on('pageerror', (e) => pageErrors.push(String(e)));
+  page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') console.log(`  [page ${m.type()}] ${m.text()}`); });
+  await page.goto(`http://127.0.0.1:${port}/`);
+  await page.waitForFunction(() => window.domeReady === true);
+  fs.mkdirSync(shots, { recursive: true });
+
+  for (let fi = 0; fi < files.length; fi++) {
+    const f = files[fi];
+    const file = readGlb(fs.readFileSync(f));
+    const dome = readDome(file);
+    const extras = dome.mesh.extras || {};
+    const radius = extras.radius_m ?? 500;
+    const az = ((extras.sun_azimuth_deg ?? 180) * Math.PI) / 180;
+    const textured = !!(dome.material && dome.material.pbrMetallicRoughness && dome.material.pbrMetallicRoughness.baseColorTexture);
+    const tex = textured ? textureSampler(file, dome) : null;
+    const loaded = await page.evaluate(([u, w, h]) => window.domeLoad(u, w, h).catch((e) => ({ error: String(e && e.stack || e) })), [`/glb/${fi}`, W, H]);
+    if (loaded.error) throw new Error(`page could not load ${f}: ${loaded.error}`);
+    if (loaded.info) console.log(`WebGL: ${loaded.info.version} | ${loaded.info.vendor} | ${loaded.info.renderer} | three r${loaded.info.three}`);
+    const e = 10 * Math.PI / 180;
+    const views = [
+      { name: 'zenith', up: [0, 0, -1], target: [Math.sin(zenithTilt * Math.PI / 180), Math.cos(zenithTilt * Math.PI / 180), 0] },
+      { name: 'horizon', up: [0, 1, 0], target: [Math.sin(az) * Math.cos(e), Math.sin(e), -Math.cos(az) * Math.cos(e)] },
+    ];
+    const grid = [];
+    for (let gy = 0; gy < 9; gy++) for (let gx = 0; gx < 9; gx++) grid.push([Math.round((gx * (W - 1)) / 8), Math.round((gy * (H - 1)) / 8)]);
+    const centre = [(W - 1) / 2, (H - 1) / 2];
+    const stem = path.basename(f, '.glb');
+    const fileErrs = [];
+    const notes = [];
+    for (const view of views) {
+      const samples = [centre, ...grid.filter(([x, y]) => !(x === centre[0] && y === centre[1]))];
+      const res = await page.evaluate((v) => window.domeView(v), { ...view, fov: FOV, near: radius * 0.01, far: radius * 4, samples });
+      const shotNames = fi === 0 ? [`browser-${view.name}.png`, `browser-${stem}-${view.name}.png`] : [`browser-${stem}-${view.name}.png`];
+      const shot = await page.locator('canvas').screenshot();
+      for (const n of shotNames) fs.writeFileSync(path.join(shots, n), shot);
+      // Screenshot vs readPixels at the centre.
+      const sp = decodePng(shot);
+      const so = (centre[1] * sp.width + centre[0]) * 4;
+      const c0 = res[0].rgba;
+      const sdiff = Math.max(...[0, 1, 2].map((k) => Math.abs(sp.data[so + k] - c0[k])));
+      if (sp.width !== W || sp.height !== H) fileErrs.push(`${view.name}: screenshot is ${sp.width}x${sp.height}, not ${W}x${H}`);
+      else if (sdiff > 1) fileErrs.push(`${view.name}: screenshot centre ${[...sp.data.subarray(so, so + 3)]} != readPixels ${c0.slice(0, 3)}`);
+      let worst = 0, n = 0, nbg = 0, nskip = 0;
+      for (let si = 0; si < res.length; si++) {
+        const s = res[si];
+        const exp = expected(dome, tex, s.dir);
+        const got = s.rgba.slice(0, 3);
+        if (exp.kind === 'skip') { nskip++; continue; }
+        if (exp.kind === 'background') {
+          nbg++;
+          if (got.some((v, k) => Math.abs(v - loaded.background[k]) > 1)) fileErrs.push(`${view.name} px(${s.px},${s.py}) dir ${s.dir.map((x) => x.toFixed(3))}: expected background ${loaded.background}, got ${got}`);
+          continue;
+        }
+        const isCentre = si === 0;
+        const tol = isCentre && view.name === 'zenith' ? TOL_ZENITH : exp.kind === 'texture' ? TOL_TEXTURE : TOL_VERTEX;
+        const d = Math.max(...got.map((v, k) => Math.abs(v - exp.srgb[k])));
+        worst = Math.max(worst, d); n++;
+        if (d > tol) fileErrs.push(`${view.name} px(${s.px},${s.py}) dir ${s.dir.map((x) => x.toFixed(3))}${exp.uv ? ` uv ${exp.uv.map((x) => x.toFixed(4))}` : ''}: got ${got}, expected ${exp.srgb} (±${tol})`);
+        if (isCentre) notes.push(`${view.name} centre ${got} vs ${exp.srgb}`);
+      }
+      if (view.name === 'zenith') {
+        const d = res[0].dir;
+        if (Math.abs(d[1] - 1) > 1e-6) fileErrs.push(`zenith view centre ray ${d} is not straight up`);
+        if (!textured && dome.colors) {
+          const z = linearToSrgb8(dome.colors[zenithVertex(dome.positions)]);
+          const dd = Math.max(...res[0].rgba.slice(0, 3).map((v, k) => Math.abs(v - z[k])));
+          if (dd > TOL_ZENITH) fileErrs.push(`zenith pixel ${res[0].rgba.slice(0, 3)} vs zenith vertex COLOR_0 → sRGB ${z}: off by ${dd} > ${TOL_ZENITH}`);
+        }
+      }
+      notes.push(`${view.name}: ${n} sky samples max|Δ| ${worst}, ${nbg} background, ${nskip} skipped`);
+      if (view.name === 'horizon' && nbg === 0) fileErrs.push('horizon view shows no background below the horizon (dome not a hemisphere?)');
+      if (n < 20) fileErrs.push(`${view.name}: only ${n} sky samples compared`);
+    }
+    const m = loaded.material;
+    if (m.type !== 'MeshBasicMaterial') fileErrs.push(`material ${m.type} is not MeshBasicMaterial`);
+    if (textured && (m.hasColorAttr || m.vertexColors)) fileErrs.push('textured file: color attribute / vertexColors present (texture × COLOR_0)');
+    if (!textured && !m.vertexColors) fileErrs.push('untextured file: vertexColors false');
+    if (pageErrors.length) fileErrs.push(`page errors: ${pageErrors.splice(0).join(' | ')}`);
+    console.log(`${fileErrs.length ? 'FAIL' : 'ok  '} ${f} (${textured ? 'texture' : 'COLOR_0'}; ${notes.join('; ')})`);
+    for (const x of fileErrs.slice(0, 12)) console.log(`       ${x}`);
+    if (fileErrs.length > 12) console.log(`       … and ${fileErrs.length - 12} more`);
+    if (fileErrs.length) failed = true;
+    summary.push(stem);
+  }
+  console.log(`screenshots in ${shots}: browser-zenith.png, browser-horizon.png (+ per file browser-<name>-<view>.png)`);
+} catch (e) {
+  const msg = String(e && e.stack || e);
+  if (/WebGL/i.test(msg)) console.log('FAIL browser_test: WebGL IS UNAVAILABLE in headless Chromium: ' + msg.split('\n')[0]);
+  else console.log('FAIL browser_test: ' + msg.split('\n').slice(0, 4).join(' | '));
+  failed = true;
+} finally {
+  try { if (browserContext) await browserContext.close(); } catch {}
+  server.close();
+  clearTimeout(hardTimer);
+  if (userDataDir) fs.rmSync(userDataDir, { recursive: true, force: true });
+}
+console.log(`browser_test: ${files.length} file(s)` + (failed ? ' — FAILED' : ' — passed'));
+process.exit(failed ? 1 : 0);

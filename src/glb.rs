@@ -1,0 +1,513 @@
+//! glTF 2.0 binary (`.glb`) writing with `gltf-json`, and verification by reading the
+//! bytes back with the `gltf` crate (CONVENTIONS.md §5).
+//!
+//! The file holds one scene, one node without a transform, one mesh with one triangle
+//! primitive: `POSITION` (with exact f32 `min`/`max`), inward `NORMAL`, and either
+//! linear `COLOR_0` (vertex colours) or `TEXCOORD_0` plus an embedded sRGB PNG. The
+//! material is always `KHR_materials_unlit`, `baseColorFactor` [1, 1, 1, 1],
+//! single-sided:
+//! - without a texture, the dome shows `COLOR_0` exactly, lit by nothing;
+//! - with a texture, the texture is the `baseColorTexture` and **no `COLOR_0` is
+//!   written**. Under unlit, three.js and Blender honour only the base colour, and
+//!   both multiply `COLOR_0` into it, so a file with both would show texture × COLOR_0;
+//!   leaving `COLOR_0` out makes the sky show exactly once.
+
+use crate::bake::ColourEncoding;
+use crate::dome::DomeMesh;
+use gltf_json as json;
+use json::validation::{Checked::Valid, USize64};
+use std::collections::BTreeMap;
+
+/// What goes into one dome file.
+#[derive(Debug, Clone)]
+pub struct DomeContent<'a> {
+    /// The geometry.
+    pub mesh: &'a DomeMesh,
+    /// Linear vertex colours (as baked, before the encoding's quantisation), when no texture.
+    pub colours: Option<&'a [[f32; 3]]>,
+    /// How `COLOR_0` is stored.
+    pub colour_encoding: ColourEncoding,
+    /// The sky texture as PNG bytes, with its decoded sRGB pixels for verification.
+    pub texture: Option<TextureContent<'a>>,
+    /// The mesh's `extras`: the inputs that made it (CONVENTIONS.md §5).
+    pub extras: &'a serde_json::Map<String, serde_json::Value>,
+}
+
+/// An embedded texture: its PNG bytes and the pixels they must decode to.
+#[derive(Debug, Clone, Copy)]
+pub struct TextureContent<'a> {
+    /// The PNG file.
+    pub png: &'a [u8],
+    /// The sRGB 8-bit pixels the PNG encodes.
+    pub pixels: &'a image::RgbImage,
+}
+
+/// `asset.generator`: `"domegen <version>"`.
+pub fn generator() -> String {
+    format!("domegen {}", env!("CARGO_PKG_VERSION"))
+}
+
+const UNLIT: &str = "KHR_materials_unlit";
+
+/// Binary buffer under construction: views are 4-byte aligned.
+struct BinBuilder {
+    data: Vec<u8>,
+    views: Vec<json::buffer::View>,
+}
+
+impl BinBuilder {
+    fn push(
+        &mut self,
+        bytes: &[u8],
+        target: Option<json::buffer::Target>,
+        stride: Option<usize>,
+    ) -> json::Index<json::buffer::View> {
+        while self.data.len() % 4 != 0 {
+            self.data.push(0);
+        }
+        let offset = self.data.len();
+        self.data.extend_from_slice(bytes);
+        self.views.push(json::buffer::View {
+            buffer: json::Index::new(0),
+            byte_length: USize64::from(bytes.len()),
+            byte_offset: Some(USize64::from(offset)),
+            byte_stride: stride.map(json::buffer::Stride),
+            name: None,
+            target: target.map(Valid),
+            extensions: None,
+            extras: Default::default(),
+        });
+        json::Index::new(self.views.len() as u32 - 1)
+    }
+}
+
+fn accessor(
+    view: json::Index<json::buffer::View>,
+    count: usize,
+    component: json::accessor::ComponentType,
+    type_: json::accessor::Type,
+    normalized: bool,
+    min_max: Option<([f32; 3], [f32; 3])>,
+) -> json::Accessor {
+    json::Accessor {
+        buffer_view: Some(view),
+        byte_offset: Some(USize64(0)),
+        count: USize64::from(count),
+        component_type: Valid(json::accessor::GenericComponentType(component)),
+        extensions: None,
+        extras: Default::default(),
+        type_: Valid(type_),
+        min: min_max.map(|(lo, _)| json::Value::from(lo.to_vec())),
+        max: min_max.map(|(_, hi)| json::Value::from(hi.to_vec())),
+        name: None,
+        normalized,
+        sparse: None,
+    }
+}
+
+fn f32_bytes(v: &[[f32; 3]]) -> Vec<u8> {
+    v.iter().flatten().flat_map(|c| c.to_le_bytes()).collect()
+}
+
+/// Encodes the dome as a `.glb` byte vector.
+pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
+    use json::accessor::{ComponentType as C, Type as T};
+    use json::buffer::Target;
+    let mesh = content.mesh;
+    let n = mesh.vertex_count();
+    let mut bin = BinBuilder {
+        data: Vec::new(),
+        views: Vec::new(),
+    };
+    let mut accessors = Vec::new();
+    let mut attributes = BTreeMap::new();
+    let add = |a: json::Accessor, accessors: &mut Vec<json::Accessor>| {
+        accessors.push(a);
+        json::Index::<json::Accessor>::new(accessors.len() as u32 - 1)
+    };
+
+    let v = bin.push(&f32_bytes(&mesh.positions), Some(Target::ArrayBuffer), None);
+    let pos = add(
+        accessor(v, n, C::F32, T::Vec3, false, Some((mesh.min, mesh.max))),
+        &mut accessors,
+    );
+    attributes.insert(Valid(json::mesh::Semantic::Positions), pos);
+    let v = bin.push(&f32_bytes(&mesh.normals), Some(Target::ArrayBuffer), None);
+    let nor = add(accessor(v, n, C::F32, T::Vec3, false, None), &mut accessors);
+    attributes.insert(Valid(json::mesh::Semantic::Normals), nor);
+    if content.texture.is_some() {
+        if mesh.texcoords.len() != n {
+            return Err("a texture needs the seamed dome layout with TEXCOORD_0".into());
+        }
+        let bytes: Vec<u8> = mesh
+            .texcoords
+            .iter()
+            .flatten()
+            .flat_map(|c| c.to_le_bytes())
+            .collect();
+        let v = bin.push(&bytes, Some(Target::ArrayBuffer), None);
+        let uv = add(accessor(v, n, C::F32, T::Vec2, false, None), &mut accessors);
+        attributes.insert(Valid(json::mesh::Semantic::TexCoords(0)), uv);
+    } else if let Some(colours) = content.colours {
+        if colours.len() != n {
+            return Err(format!("{} colours for {} vertices", colours.len(), n));
+        }
+        let (bytes, component, stride, normalized) = match content.colour_encoding {
+            ColourEncoding::Float => (f32_bytes(colours), C::F32, None, false),
+            ColourEncoding::Unorm16 => {
+                let mut b = Vec::with_capacity(8 * n);
+                for c in colours {
+                    for ch in c {
+                        b.extend((crate::colour::unorm(*ch as f64, 65_535) as u16).to_le_bytes());
+                    }
+                    b.extend([0, 0]); // pad each element to 4-byte alignment
+                }
+                (b, C::U16, Some(8), true)
+            }
+            ColourEncoding::Unorm8 => {
+                let mut b = Vec::with_capacity(4 * n);
+                for c in colours {
+                    b.extend(c.map(|ch| crate::colour::unorm(ch as f64, 255) as u8));
+                    b.push(0);
+                }
+                (b, C::U8, Some(4), true)
+            }
+        };
+        let v = bin.push(&bytes, Some(Target::ArrayBuffer), stride);
+        let col = add(
+            accessor(v, n, component, T::Vec3, normalized, None),
+            &mut accessors,
+        );
+        attributes.insert(Valid(json::mesh::Semantic::Colors(0)), col);
+    } else {
+        return Err("a dome needs COLOR_0 or a texture".into());
+    }
+
+    let (index_bytes, index_type): (Vec<u8>, _) = if mesh.fits_u16_indices() {
+        (
+            mesh.indices
+                .iter()
+                .flat_map(|&i| (i as u16).to_le_bytes())
+                .collect(),
+            C::U16,
+        )
+    } else {
+        (
+            mesh.indices.iter().flat_map(|&i| i.to_le_bytes()).collect(),
+            C::U32,
+        )
+    };
+    let v = bin.push(&index_bytes, Some(Target::ElementArrayBuffer), None);
+    let indices = add(
+        accessor(v, mesh.indices.len(), index_type, T::Scalar, false, None),
+        &mut accessors,
+    );
+
+    let mut root = json::Root {
+        asset: json::Asset {
+            generator: Some(generator()),
+            version: "2.0".into(),
+            ..Default::default()
+        },
+        extensions_used: vec![UNLIT.to_string()],
+        ..Default::default()
+    };
+    let base_color_texture = if let Some(tex) = &content.texture {
+        let view = bin.push(tex.png, None, None);
+        let image = root.push(json::Image {
+            buffer_view: Some(view),
+            mime_type: Some(json::image::MimeType("image/png".into())),
+            name: Some("sky_srgb".into()),
+            uri: None,
+            extensions: None,
+            extras: Default::default(),
+        });
+        let sampler = root.push(json::texture::Sampler {
+            mag_filter: Some(Valid(json::texture::MagFilter::Linear)),
+            min_filter: Some(Valid(json::texture::MinFilter::LinearMipmapLinear)),
+            name: None,
+            wrap_s: Valid(json::texture::WrappingMode::Repeat),
+            wrap_t: Valid(json::texture::WrappingMode::ClampToEdge),
+            extensions: None,
+            extras: Default::default(),
+        });
+        let texture = root.push(json::Texture {
+            name: Some("sky".into()),
+            sampler: Some(sampler),
+            source: image,
+            extensions: None,
+            extras: Default::default(),
+        });
+        Some(json::texture::Info {
+            index: texture,
+            tex_coord: 0,
+            extensions: None,
+            extras: Default::default(),
+        })
+    } else {
+        None
+    };
+    let material = root.push(json::Material {
+        alpha_cutoff: None,
+        alpha_mode: Valid(json::material::AlphaMode::Opaque),
+        double_sided: false,
+        name: Some("sky_unlit".into()),
+        pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+            base_color_factor: json::material::PbrBaseColorFactor([1.0; 4]),
+            base_color_texture,
+            metallic_factor: json::material::StrengthFactor(0.0),
+            roughness_factor: json::material::StrengthFactor(1.0),
+            metallic_roughness_texture: None,
+            extensions: None,
+            extras: Default::default(),
+        },
+        normal_texture: None,
+        occlusion_texture: None,
+        emissive_texture: None,
+        emissive_factor: json::material::EmissiveFactor([0.0; 3]),
+        extensions: Some(json::extensions::material::Material {
+            unlit: Some(json::extensions::material::Unlit {}),
+            ..Default::default()
+        }),
+        extras: Default::default(),
+    });
+    root.accessors = accessors;
+    while bin.data.len() % 4 != 0 {
+        bin.data.push(0);
+    }
+    root.buffers.push(json::Buffer {
+        byte_length: USize64::from(bin.data.len()),
+        name: None,
+        uri: None,
+        extensions: None,
+        extras: Default::default(),
+    });
+    root.buffer_views = std::mem::take(&mut bin.views);
+    let extras = serde_json::value::to_raw_value(content.extras).map_err(|e| e.to_string())?;
+    let mesh_index = root.push(json::Mesh {
+        extensions: None,
+        extras: Some(extras),
+        name: Some("sky_dome".into()),
+        primitives: vec![json::mesh::Primitive {
+            attributes,
+            extensions: None,
+            extras: Default::default(),
+            indices: Some(indices),
+            material: Some(material),
+            mode: Valid(json::mesh::Mode::Triangles),
+            targets: None,
+        }],
+        weights: None,
+    });
+    let node = root.push(json::Node {
+        mesh: Some(mesh_index),
+        name: Some("sky_dome".into()),
+        ..Default::default()
+    });
+    let scene = root.push(json::Scene {
+        extensions: None,
+        extras: Default::default(),
+        name: Some("domegen".into()),
+        nodes: vec![node],
+    });
+    root.scene = Some(scene);
+    let json_text = json::serialize::to_string(&root).map_err(|e| e.to_string())?;
+    Ok(glb_container(json_text.as_bytes(), &bin.data))
+}
+
+/// Packs a JSON chunk (padded with spaces) and a BIN chunk (padded with zeros) into a
+/// GLB container (glTF 2.0 §4.4).
+pub fn glb_container(json_chunk: &[u8], bin_chunk: &[u8]) -> Vec<u8> {
+    let pad = |len: usize| (4 - len % 4) % 4;
+    let json_len = json_chunk.len() + pad(json_chunk.len());
+    let bin_len = bin_chunk.len() + pad(bin_chunk.len());
+    let total = 12 + 8 + json_len + 8 + bin_len;
+    let mut out = Vec::with_capacity(total);
+    out.extend(b"glTF");
+    out.extend(2u32.to_le_bytes());
+    out.extend((total as u32).to_le_bytes());
+    out.extend((json_len as u32).to_le_bytes());
+    out.extend(0x4E4F_534Au32.to_le_bytes()); // "JSON"
+    out.extend(json_chunk);
+    out.extend(std::iter::repeat_n(b' ', pad(json_chunk.len())));
+    out.extend((bin_len as u32).to_le_bytes());
+    out.extend(0x004E_4942u32.to_le_bytes()); // "BIN\0"
+    out.extend(bin_chunk);
+    out.extend(std::iter::repeat_n(0u8, pad(bin_chunk.len())));
+    out
+}
+
+/// Reads `bytes` back with the `gltf` crate and checks that they hold exactly
+/// `content`: structure, counts, positions, index range and winding, stored colours
+/// (exact), texture coordinates, the decoded texture, and the provenance extras.
+pub fn verify(bytes: &[u8], content: &DomeContent<'_>) -> Result<(), String> {
+    let (doc, buffers, images) =
+        gltf::import_slice(bytes).map_err(|e| format!("gltf import: {e}"))?;
+    let mesh = content.mesh;
+    let n = mesh.vertex_count();
+    if doc.scenes().count() != 1 || doc.nodes().count() != 1 || doc.meshes().count() != 1 {
+        return Err("expected one scene, one node and one mesh".into());
+    }
+    let node = doc.nodes().next().expect("one node");
+    if node.transform().decomposed() != ([0.0; 3], [0.0, 0.0, 0.0, 1.0], [1.0; 3]) {
+        return Err("the node has a transform".into());
+    }
+    let gmesh = doc.meshes().next().expect("one mesh");
+    let extras: serde_json::Value = gmesh
+        .extras()
+        .as_ref()
+        .map(|raw| serde_json::from_str(raw.get()))
+        .transpose()
+        .map_err(|e| format!("mesh extras: {e}"))?
+        .ok_or("mesh has no extras")?;
+    if extras != serde_json::Value::Object(content.extras.clone()) {
+        return Err("mesh extras differ from the provenance written".into());
+    }
+    let prims: Vec<_> = gmesh.primitives().collect();
+    if prims.len() != 1 || prims[0].mode() != gltf::mesh::Mode::Triangles {
+        return Err("expected one triangle primitive".into());
+    }
+    let prim = &prims[0];
+    let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+
+    let positions: Vec<[f32; 3]> = reader.read_positions().ok_or("no POSITION")?.collect();
+    if positions != mesh.positions {
+        return Err(format!(
+            "POSITION differs ({} read, {} meant)",
+            positions.len(),
+            n
+        ));
+    }
+    let pos_accessor = prim.get(&gltf::Semantic::Positions).expect("read above");
+    let bound = |v: Option<gltf::json::Value>| -> Option<Vec<f32>> {
+        v.and_then(|v| {
+            v.as_array().map(|a| {
+                a.iter()
+                    .filter_map(|x| x.as_f64())
+                    .map(|x| x as f32)
+                    .collect()
+            })
+        })
+    };
+    if bound(pos_accessor.min()) != Some(mesh.min.to_vec())
+        || bound(pos_accessor.max()) != Some(mesh.max.to_vec())
+    {
+        return Err("POSITION min/max are not the exact f32 bounds".into());
+    }
+    let normals: Vec<[f32; 3]> = reader.read_normals().ok_or("no NORMAL")?.collect();
+    if normals != mesh.normals {
+        return Err("NORMAL differs".into());
+    }
+
+    let index_accessor = prim.indices().ok_or("no indices")?;
+    let want_type = if mesh.fits_u16_indices() {
+        gltf::accessor::DataType::U16
+    } else {
+        gltf::accessor::DataType::U32
+    };
+    if index_accessor.data_type() != want_type {
+        return Err(format!(
+            "index type {:?}, expected {:?}",
+            index_accessor.data_type(),
+            want_type
+        ));
+    }
+    let indices: Vec<u32> = reader
+        .read_indices()
+        .ok_or("no indices")?
+        .into_u32()
+        .collect();
+    if indices != mesh.indices {
+        return Err("indices differ".into());
+    }
+    if let Some(&bad) = indices.iter().find(|&&i| i as usize >= n) {
+        return Err(format!("index {bad} out of range for {n} vertices"));
+    }
+    check_winding(&positions, &indices)?;
+
+    match (&content.texture, content.colours) {
+        (Some(tex), _) => {
+            if reader.read_colors(0).is_some() {
+                return Err(
+                    "a textured dome must not carry COLOR_0 (it would multiply the texture)".into(),
+                );
+            }
+            let uv: Vec<[f32; 2]> = reader
+                .read_tex_coords(0)
+                .ok_or("no TEXCOORD_0")?
+                .into_f32()
+                .collect();
+            if uv != mesh.texcoords {
+                return Err("TEXCOORD_0 differs".into());
+            }
+            let material = prim.material();
+            let info = material
+                .pbr_metallic_roughness()
+                .base_color_texture()
+                .ok_or("material has no baseColorTexture")?;
+            let img = images
+                .get(info.texture().source().index())
+                .ok_or("texture image missing")?;
+            if img.format != gltf::image::Format::R8G8B8 {
+                return Err(format!(
+                    "texture decodes as {:?}, expected R8G8B8",
+                    img.format
+                ));
+            }
+            if (img.width, img.height) != tex.pixels.dimensions() {
+                return Err(format!(
+                    "texture is {}×{}, expected {}×{}",
+                    img.width,
+                    img.height,
+                    tex.pixels.width(),
+                    tex.pixels.height()
+                ));
+            }
+            if img.pixels != *tex.pixels.as_raw() {
+                return Err("texture texels differ from the baked ones".into());
+            }
+        }
+        (None, Some(colours)) => {
+            if prim.material().unlit() != true {
+                return Err("material is not KHR_materials_unlit".into());
+            }
+            let read = reader.read_colors(0).ok_or("no COLOR_0")?;
+            let max = content.colour_encoding.max_code();
+            let ok = match (read, max) {
+                (gltf::mesh::util::ReadColors::RgbF32(it), None) => it.eq(colours.iter().copied()),
+                (gltf::mesh::util::ReadColors::RgbU16(it), Some(m)) => it.eq(colours
+                    .iter()
+                    .map(|c| c.map(|ch| crate::colour::unorm(ch as f64, m) as u16))),
+                (gltf::mesh::util::ReadColors::RgbU8(it), Some(m)) => it.eq(colours
+                    .iter()
+                    .map(|c| c.map(|ch| crate::colour::unorm(ch as f64, m) as u8))),
+                _ => false,
+            };
+            if !ok {
+                return Err(format!(
+                    "COLOR_0 differs from the baked colours (encoding {})",
+                    content.colour_encoding.name()
+                ));
+            }
+        }
+        (None, None) => return Err("nothing to verify the colours against".into()),
+    }
+    Ok(())
+}
+
+/// Checks every triangle is non-degenerate and counter-clockwise seen from the
+/// origin: `((b − a) × (c − a)) · (a + b + c) < 0`.
+pub fn check_winding(positions: &[[f32; 3]], indices: &[u32]) -> Result<(), String> {
+    let p = |i: u32| glam::DVec3::from_array(positions[i as usize].map(f64::from));
+    for (t, tri) in indices.chunks_exact(3).enumerate() {
+        let (a, b, c) = (p(tri[0]), p(tri[1]), p(tri[2]));
+        let normal = (b - a).cross(c - a);
+        if normal.length_squared() == 0.0 {
+            return Err(format!("triangle {t} is degenerate"));
+        }
+        if normal.dot(a + b + c) >= 0.0 {
+            return Err(format!("triangle {t} faces away from the centre"));
+        }
+    }
+    Ok(())
+}

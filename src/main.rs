@@ -1,0 +1,34 @@
+//! The `domegen` command: parses flags into validated library types, runs the
+//! library, maps errors to exit codes (2 = usage, 1 = failure). No model code here.
+
+mod cli;
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let args = match cli::parse() {
+        Ok(args) => args,
+        Err(cli::Exit::Clap(e)) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+        Err(cli::Exit::Usage(msg)) => {
+            eprintln!("error: {msg}");
+            return ExitCode::from(2);
+        }
+    };
+    match cli::run(&args) {
+        Ok(line) => {
+            println!("{line}");
+            ExitCode::SUCCESS
+        }
+        Err(e) if e.is_usage() => {
+            eprintln!("error: {}", cli::describe(&e));
+            ExitCode::from(2)
+        }
+        Err(e) => {
+            eprintln!("error: {}", cli::describe(&e));
+            ExitCode::from(1)
+        }
+    }
+}
