@@ -71,6 +71,7 @@ const served = [];
 const server = http.createServer((req, res) => {
   const url = new URL(req.url, 'http://127.0.0.1');
   let file = null;
+  if (url.pathname === '/favicon.ico') { res.writeHead(204); res.end(); return; }
   if (url.pathname === '/' || url.pathname === '/index.html') file = path.join(HERE, 'browser', 'index.html');
   else if (url.pathname.startsWith('/glb/')) file = files[parseInt(url.pathname.slice(5), 10)] ?? null;
   else for (const [prefix, root] of Object.entries(ROOTS)) {
@@ -154,7 +155,7 @@ try {
   page.setDefaultTimeout(60000);
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(String(e)));
-  page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') console.log(`  [page ${m.type()}] ${m.text()}`); });
+  page.on('console', (m) => { if ((m.type() === 'error' || m.type() === 'warning') && !/GPU stall due to ReadPixels/.test(m.text())) console.log(`  [page ${m.type()}] ${m.text()}`); });
   await page.goto(`http://127.0.0.1:${port}/`);
   await page.waitForFunction(() => window.domeReady === true);
   fs.mkdirSync(shots, { recursive: true });

@@ -140,6 +140,21 @@ for (const f of files) {
     check(minY === 0, `min y ${minY} != 0 exactly (horizon ring, CONVENTIONS §2)`);
     check(maxDev <= 1e-4 * radius, `a vertex is ${maxDev} m off the sphere of radius ${radius}`);
 
+    // The sun's side in the glTF frame (north = −Z, east = +X): the brightest vertices must
+    // lie toward extras.sun_azimuth_deg when the sun is at least 30° from the zenith.
+    if (!textured && dome.colors && extras.sun_zenith_deg >= 30 && extras.sun_azimuth_deg !== undefined) {
+      const lum = dome.colors.map((c) => 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]);
+      const mx = Math.max(...lum);
+      let top = lum.map((l, i) => (l >= mx - 1e-3 ? i : -1)).filter((i) => i >= 0);
+      if (top.length < 3) { const q = [...lum].sort((x, y) => x - y)[Math.floor(lum.length * 0.995)]; top = lum.map((l, i) => (l >= q ? i : -1)).filter((i) => i >= 0); }
+      const cx = top.reduce((s, i) => s + dome.positions[i][0], 0) / top.length;
+      const cz = top.reduce((s, i) => s + dome.positions[i][2], 0) / top.length;
+      const az = ((Math.atan2(cx, -cz) * 180) / Math.PI + 360) % 360;
+      const dd = Math.abs(((az - extras.sun_azimuth_deg + 540) % 360) - 180);
+      check(dd <= 20, `brightest vertices toward azimuth ${az.toFixed(1)}° (glTF x ${cx.toFixed(0)}, z ${cz.toFixed(0)}), sun azimuth ${extras.sun_azimuth_deg}°`);
+      notes.push(`brightest toward az ${az.toFixed(1)}°`);
+    }
+
     // Informational cross-check of the zenith colour against the independent reference.
     if (!textured && dome.colors && extras.model === 'preetham1999' && extras.sun_zenith_deg !== undefined && (extras.tonemap ?? 'seed') === 'seed') {
       const ref = skyModel(extras.turbidity, extras.sun_zenith_deg, extras.sun_azimuth_deg)([0, 1, 0]);

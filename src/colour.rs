@@ -32,7 +32,7 @@ pub const MIN_CHROMATICITY_Y: f64 = 1e-12;
 /// the result is black `[0, 0, 0]`, never NaN or Inf. Black (`Y = 0`) stays black
 /// for every chromaticity.
 pub fn xyy_to_xyz(c: Yxy) -> [f64; 3] {
-    if !(c.y > MIN_CHROMATICITY_Y) || !c.y.is_finite() || c.luminance == 0.0 {
+    if c.y.is_nan() || c.y <= MIN_CHROMATICITY_Y || !c.y.is_finite() || c.luminance == 0.0 {
         return [0.0; 3];
     }
     let scale = c.luminance / c.y;

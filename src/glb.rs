@@ -207,7 +207,10 @@ pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
         asset: json::Asset {
             generator: Some(generator()),
             version: "2.0".into(),
-            ..Default::default()
+            copyright: None,
+            extensions: None,
+            extras: Default::default(),
+            min_version: None,
         },
         extensions_used: vec![UNLIT.to_string()],
         ..Default::default()
@@ -267,7 +270,6 @@ pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
         emissive_factor: json::material::EmissiveFactor([0.0; 3]),
         extensions: Some(json::extensions::material::Material {
             unlit: Some(json::extensions::material::Unlit {}),
-            ..Default::default()
         }),
         extras: Default::default(),
     });
@@ -468,7 +470,7 @@ pub fn verify(bytes: &[u8], content: &DomeContent<'_>) -> Result<(), String> {
             }
         }
         (None, Some(colours)) => {
-            if prim.material().unlit() != true {
+            if !prim.material().unlit() {
                 return Err("material is not KHR_materials_unlit".into());
             }
             let read = reader.read_colors(0).ok_or("no COLOR_0")?;

@@ -11,7 +11,7 @@ import { skyModel, dir } from '../lib/preetham.mjs';
 import { srgbEncode } from '../lib/glb.mjs';
 
 const args = process.argv.slice(2);
-const opt = { segments: 64, rings: null, sun: [45, 180], turbidity: 3, radius: 500, texture: null, colorFormat: 'float', packTight: false, out: null };
+const opt = { segments: 64, rings: null, sun: [45, 180], turbidity: 3, radius: 500, texture: null, colorFormat: 'float', packTight: false, out: null, flip: false, textureAndColor: false, southIsMinusZ: false };
 for (let i = 0; i < args.length; i++) {
   const a = args[i];
   const next = () => args[++i];
@@ -23,6 +23,10 @@ for (let i = 0; i < args.length; i++) {
   else if (a === '--texture') { const t = next(); opt.texture = t.includes('x') ? t.split('x').map(Number) : [Number(t), Number(t)]; }
   else if (a === '--color-format') opt.colorFormat = next();
   else if (a === '--pack-tight') opt.packTight = true;
+  // Deliberately broken variants, for the harness's own negative self-tests:
+  else if (a === '--bad-flip-winding') opt.flip = true; // triangles face outward
+  else if (a === '--bad-texture-and-color') opt.textureAndColor = true; // texture x COLOR_0
+  else if (a === '--bad-north-plus-z') opt.southIsMinusZ = true; // north at +Z (wrong frame)
   else if (a === '--help') { console.log('mock domegen [--segments M] [--rings N] [--sun T,P] [--turbidity T] [--radius R] [--texture WxH] [--color-format float|unorm16|unorm8] OUT.glb'); process.exit(0); }
   else if (a.startsWith('--')) { console.error(`unknown flag ${a}`); process.exit(2); }
   else opt.out = a;
@@ -38,9 +42,11 @@ const cols = textured ? M + 1 : M;
 function vert(theta, phi, u, v) {
   const d = dir(theta, phi);
   if (theta === Math.PI / 2) d[1] = 0;
+  const colour = sky(d);
+  if (opt.southIsMinusZ) d[2] = -d[2];
   pos.push(d.map((c) => Math.fround(c * R)));
   nrm.push(d.map((c) => -c));
-  col.push(sky(d));
+  col.push(colour);
   uv.push([u, v]);
   return pos.length - 1;
 }
@@ -49,7 +55,7 @@ if (!textured) {
   const apex = vert(0, 0, 0, 0);
   grid.push(new Array(M).fill(apex));
 } else {
-  grid.push(Array.from({ length: cols }, (_, j) => vert(0, 0, (j + 0.5) / M, 0)));
+  grid.push(Array.from({ length: M }, (_, j) => vert(0, 0, (j + 0.5) / M, 0)));
 }
 for (let i = 1; i <= N; i++) {
   const th = i === N ? Math.PI / 2 : (i / N) * (Math.PI / 2);
@@ -59,8 +65,9 @@ for (let i = 0; i < N; i++) {
   for (let j = 0; j < M; j++) {
     const jn = textured ? j + 1 : (j + 1) % M;
     const u0 = grid[i][j], u1 = grid[i][jn], l0 = grid[i + 1][j], l1 = grid[i + 1][jn];
-    if (i === 0) idx.push(u0, l0, l1);
-    else idx.push(u0, l0, l1, u0, l1, u1);
+    const tri = (a, b, c) => (opt.flip !== opt.southIsMinusZ ? idx.push(a, c, b) : idx.push(a, b, c));
+    if (i === 0) tri(u0, l0, l1);
+    else { tri(u0, l0, l1); tri(u0, l1, u1); }
   }
 }
 const nv = pos.length;
@@ -96,6 +103,7 @@ const attributes = {};
 attributes.POSITION = floatAttr(pos, 3, true);
 attributes.NORMAL = floatAttr(nrm, 3, false);
 if (textured) attributes.TEXCOORD_0 = floatAttr(uv, 2, false);
+if (textured && !opt.textureAndColor) { /* COLOR_0 left out */ }
 else if (opt.colorFormat === 'float') attributes.COLOR_0 = floatAttr(col, 3, false);
 else {
   const is16 = opt.colorFormat === 'unorm16';
