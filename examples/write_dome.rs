@@ -1,0 +1,40 @@
+//! Writes a dome through the library alone, without the CLI: a late-afternoon sky
+//! in the west with light haze, vertex colours, and its preview chart.
+//!
+//! `cargo run --release --example write_dome` → `out/example_dome.glb`, `out/example_dome.png`.
+
+use domegen::bake::ColourEncoding;
+use domegen::colour::Tonemap;
+use domegen::dome::DomeSpec;
+use domegen::generate::{generate, DomeSettings, PreviewRequest};
+use domegen::sky::{sun_from_degrees, Preetham1999};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    std::fs::create_dir_all("out")?;
+    let sky = Preetham1999::new(4.5, sun_from_degrees(70.0, 250.0))?;
+    let settings = DomeSettings {
+        dome: DomeSpec::new(96, None, 500.0, false)?,
+        texture: None,
+        colour_encoding: ColourEncoding::Float,
+        tonemap: Tonemap::Seed,
+    };
+    let preview = PreviewRequest {
+        path: "out/example_dome.png".into(),
+        side: 384,
+    };
+    let report = generate(
+        &sky,
+        &settings,
+        "out/example_dome.glb".as_ref(),
+        Some(&preview),
+    )?;
+    println!(
+        "wrote {}: {} vertices, {} triangles, {} bytes; zenith Y = {:.3} kcd/m²",
+        report.path.display(),
+        report.vertices,
+        report.triangles,
+        report.bytes,
+        sky.zenith().luminance
+    );
+    Ok(())
+}
