@@ -1,1 +1,130 @@
-fn main() {}
+//! Criterion benchmarks of what accuracy costs in time: sky evaluation throughput
+//! (f64 reference path versus the f32 kernel), texture bakes with PNG encoding, and the
+//! README's one-dome command end to end. Inputs are fixed (no randomness); each
+//! benchmark checks its output before timing it.
+//!
+//! `cargo bench --bench sky` (add `-- --quick` for a short run).
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
+use domegen::bake::{self, Precision, TextureSpec};
+use domegen::colour::{yxy_to_display_linear_srgb, Tonemap};
+use domegen::dome::{DomeMesh, DomeSpec};
+use domegen::fast::SkyKernelF32;
+use domegen::frame::{angle_between, sin_cos_zenith};
+use domegen::generate::{generate, DomeSettings};
+use domegen::sky::{sun_from_degrees, Preetham1999};
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+const ROWS: usize = 256;
+const COLS: usize = 2048;
+
+fn sky() -> Preetham1999 {
+    Preetham1999::new(3.0, sun_from_degrees(45.0, 180.0)).unwrap()
+}
+
+/// Cell-centre grid of ROWS × COLS directions, the same as benches/numpy_baseline.py.
+fn grid_angles() -> (Vec<f64>, Vec<f64>) {
+    let z = (0..ROWS)
+        .map(|i| FRAC_PI_2 * (i as f64 + 0.5) / ROWS as f64)
+        .collect();
+    let a = (0..COLS)
+        .map(|j| TAU * (j as f64 + 0.5) / COLS as f64)
+        .collect();
+    (z, a)
+}
+
+fn eval_f64(sky: &Preetham1999, zeniths: &[f64], azimuths: &[(f64, f64)], out: &mut [[f32; 3]]) {
+    let sun = sky.sun_direction();
+    for (i, &z) in zeniths.iter().enumerate() {
+        let (st, ct) = sin_cos_zenith(z);
+        let row = sky.row(ct);
+        for (j, &(sp, cp)) in azimuths.iter().enumerate() {
+            let d = [st * sp, ct, -st * cp];
+            let rgb = yxy_to_display_linear_srgb(row.yxy(angle_between(d, sun)), Tonemap::Seed);
+            out[i * azimuths.len() + j] = rgb.map(|c| c as f32);
+        }
+    }
+}
+
+fn eval_f32(kernel: &SkyKernelF32, zeniths: &[f64], table: &[f32], out: &mut [[f32; 3]]) {
+    for (z, chunk) in zeniths.iter().zip(out.chunks_exact_mut(table.len())) {
+        let row = kernel.row(*z);
+        kernel.eval_row(&row, table, chunk);
+    }
+}
+
+fn bench_eval(c: &mut Criterion) {
+    let sky = sky();
+    let (zeniths, azimuths) = grid_angles();
+    let sc: Vec<(f64, f64)> = azimuths.iter().map(|a| a.sin_cos()).collect();
+    let kernel = SkyKernelF32::new(&sky, Tonemap::Seed);
+    let table = kernel.azimuth_table(azimuths.iter().copied());
+    let mut a = vec![[0.0f32; 3]; ROWS * COLS];
+    let mut b = vec![[0.0f32; 3]; ROWS * COLS];
+    eval_f64(&sky, &zeniths, &sc, &mut a);
+    eval_f32(&kernel, &zeniths, &table, &mut b);
+    let worst = a
+        .iter()
+        .zip(&b)
+        .flat_map(|(p, q)| (0..3).map(move |k| (p[k] - q[k]).abs()))
+        .fold(0.0f32, f32::max);
+    assert!(worst < 1e-5, "f32 kernel deviates from f64 by {worst}");
+    eprintln!("f32 kernel vs f64 on the benchmark grid: max |Δ| = {worst:e}");
+
+    let mut g = c.benchmark_group("sky_eval");
+    g.throughput(Throughput::Elements((ROWS * COLS) as u64));
+    g.bench_function("f64_reference", |bench| {
+        bench.iter(|| eval_f64(black_box(&sky), &zeniths, &sc, &mut a))
+    });
+    g.bench_function("f32_kernel", |bench| {
+        bench.iter(|| eval_f32(black_box(&kernel), &zeniths, &table, &mut b))
+    });
+    g.finish();
+}
+
+fn bench_texture(c: &mut Criterion) {
+    let sky = sky();
+    let mut g = c.benchmark_group("texture");
+    g.sample_size(10);
+    for (w, h) in [(1024u32, 512u32), (4096, 2048)] {
+        let spec = TextureSpec::new(w, h).unwrap();
+        g.throughput(Throughput::Elements(w as u64 * h as u64));
+        g.bench_function(format!("bake_{w}x{h}"), |bench| {
+            bench.iter(|| bake::bake_texture(black_box(&sky), spec, Tonemap::Seed, Precision::F32))
+        });
+        let img = bake::bake_texture(&sky, spec, Tonemap::Seed, Precision::F32);
+        g.bench_function(format!("png_{w}x{h}"), |bench| {
+            bench.iter(|| bake::encode_png(black_box(&img)).unwrap())
+        });
+    }
+    g.finish();
+}
+
+fn bench_dome(c: &mut Criterion) {
+    let sky = sky();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("sky.glb");
+    let mut g = c.benchmark_group("dome");
+    for m in [64u32, 256] {
+        let settings = DomeSettings {
+            dome: DomeSpec::new(m, None, 500.0, false).unwrap(),
+            texture: None,
+            colour_encoding: Default::default(),
+            tonemap: Tonemap::Seed,
+            precision: Default::default(),
+        };
+        let mesh = DomeMesh::new(settings.dome);
+        g.bench_function(format!("vertex_colours_{m}"), |bench| {
+            bench.iter(|| {
+                bake::bake_vertex_colours(black_box(&sky), &mesh, Tonemap::Seed, Precision::F32)
+            })
+        });
+        g.bench_function(format!("end_to_end_{m}"), |bench| {
+            bench.iter(|| generate(black_box(&sky), &settings, &path, None).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_eval, bench_texture, bench_dome);
+criterion_main!(benches);

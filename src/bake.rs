@@ -9,6 +9,7 @@ use crate::colour::{
 };
 use crate::dome::DomeMesh;
 use crate::error::{Parameter, ParameterError};
+use crate::fast::SkyKernelF32;
 use crate::frame::{angle_between, sin_cos_zenith, SkyAngles};
 use crate::sky::Preetham1999;
 use image::RgbImage;
@@ -55,23 +56,66 @@ impl ColourEncoding {
     }
 }
 
+/// The arithmetic a bake evaluates the sky in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Precision {
+    /// The vectorised f32 kernel of [`crate::fast`] (the default): within 2e-6 of the
+    /// f64 path in linear RGB over the whole domain (see `tests/fast_path.rs`).
+    #[default]
+    F32,
+    /// The f64 reference path of [`crate::sky`] and [`crate::colour`].
+    F64,
+}
+
+impl Precision {
+    /// The name used on the command line and in metadata.
+    pub fn name(self) -> &'static str {
+        match self {
+            Precision::F32 => "f32",
+            Precision::F64 => "f64",
+        }
+    }
+}
+
 /// Sky colour for a unit view direction: the display pipeline's linear sRGB in [0, 1].
 pub fn display_linear_rgb(sky: &Preetham1999, tonemap: Tonemap, view: [f64; 3]) -> [f64; 3] {
     yxy_to_display_linear_srgb(sky.yxy(view), tonemap)
 }
 
 /// Bakes linear `COLOR_0` values for every vertex of `mesh`, row by row (the Perez
-/// gradation factor is computed once per ring).
-pub fn bake_vertex_colours(sky: &Preetham1999, mesh: &DomeMesh, tonemap: Tonemap) -> Vec<[f32; 3]> {
-    let sun = sky.sun_direction();
-    let mut colours = Vec::with_capacity(mesh.vertex_count());
-    for row in &mesh.rows {
-        let sky_row = sky.row(row.cos_zenith);
-        let range = row.first as usize..(row.first + row.len) as usize;
-        for d in &mesh.directions[range] {
-            let gamma = angle_between(*d, sun);
-            let rgb = yxy_to_display_linear_srgb(sky_row.yxy(gamma), tonemap);
-            colours.push(rgb.map(|c| c as f32));
+/// gradation factor is computed once per ring, the azimuth terms once per column).
+pub fn bake_vertex_colours(
+    sky: &Preetham1999,
+    mesh: &DomeMesh,
+    tonemap: Tonemap,
+    precision: Precision,
+) -> Vec<[f32; 3]> {
+    let mut colours = vec![[0.0f32; 3]; mesh.vertex_count()];
+    match precision {
+        Precision::F32 => {
+            let kernel = SkyKernelF32::new(sky, tonemap);
+            let table = kernel.azimuth_table(mesh.ring_azimuths.iter().copied());
+            for row in &mesh.rows {
+                let range = row.first as usize..(row.first + row.len) as usize;
+                let constants = kernel.row(row.zenith);
+                // The zenith row's azimuth is irrelevant (sin θ = 0); reuse the table.
+                kernel.eval_row(&constants, &table[..row.len as usize], &mut colours[range]);
+            }
+        }
+        Precision::F64 => {
+            let sun = sky.sun_direction();
+            for row in &mesh.rows {
+                let sky_row = sky.row(row.cos_zenith);
+                let range = row.first as usize..(row.first + row.len) as usize;
+                for (c, d) in colours[range.clone()]
+                    .iter_mut()
+                    .zip(&mesh.directions[range])
+                {
+                    let rgb =
+                        yxy_to_display_linear_srgb(sky_row.yxy(angle_between(*d, sun)), tonemap);
+                    *c = rgb.map(|v| v as f32);
+                }
+            }
         }
     }
     colours
@@ -127,26 +171,105 @@ pub fn texel_angles(spec: TextureSpec, column: u32, row: u32) -> SkyAngles {
 
 /// Bakes the sky into an sRGB-encoded 8-bit texture, each texel evaluated at its own
 /// centre direction (not interpolated from vertices).
-pub fn bake_texture(sky: &Preetham1999, spec: TextureSpec, tonemap: Tonemap) -> RgbImage {
-    let sun = sky.sun_direction();
-    let (w, h) = (spec.width, spec.height);
-    let azimuths: Vec<(f64, f64)> = (0..w)
-        .map(|c| texel_angles(spec, c, 0).azimuth.sin_cos())
-        .collect();
-    let mut pixels = vec![0u8; 3 * w as usize * h as usize];
-    for (row, line) in pixels.chunks_exact_mut(3 * w as usize).enumerate() {
-        let zenith = texel_angles(spec, 0, row as u32).zenith;
-        let (sin_t, cos_t) = sin_cos_zenith(zenith);
-        let sky_row = sky.row(cos_t);
-        for (texel, &(sin_p, cos_p)) in line.chunks_exact_mut(3).zip(&azimuths) {
-            let d = [sin_t * sin_p, cos_t, -sin_t * cos_p];
-            let rgb = yxy_to_display_linear_srgb(sky_row.yxy(angle_between(d, sun)), tonemap);
-            for k in 0..3 {
-                texel[k] = linear_to_srgb8(rgb[k]);
+pub fn bake_texture(
+    sky: &Preetham1999,
+    spec: TextureSpec,
+    tonemap: Tonemap,
+    precision: Precision,
+) -> RgbImage {
+    let (w, h) = (spec.width as usize, spec.height as usize);
+    let mut pixels = vec![0u8; 3 * w * h];
+    let encoder = Srgb8Encoder::new();
+    match precision {
+        Precision::F32 => {
+            let kernel = SkyKernelF32::new(sky, tonemap);
+            let table =
+                kernel.azimuth_table((0..spec.width).map(|c| texel_angles(spec, c, 0).azimuth));
+            let mut line_rgb = vec![[0.0f32; 3]; w];
+            for (row, line) in pixels.chunks_exact_mut(3 * w).enumerate() {
+                let constants = kernel.row(texel_angles(spec, 0, row as u32).zenith);
+                kernel.eval_row(&constants, &table, &mut line_rgb);
+                for (texel, rgb) in line.chunks_exact_mut(3).zip(&line_rgb) {
+                    for k in 0..3 {
+                        texel[k] = encoder.encode(rgb[k]);
+                    }
+                }
+            }
+        }
+        Precision::F64 => {
+            let sun = sky.sun_direction();
+            let azimuths: Vec<(f64, f64)> = (0..spec.width)
+                .map(|c| texel_angles(spec, c, 0).azimuth.sin_cos())
+                .collect();
+            for (row, line) in pixels.chunks_exact_mut(3 * w).enumerate() {
+                let (sin_t, cos_t) = sin_cos_zenith(texel_angles(spec, 0, row as u32).zenith);
+                let sky_row = sky.row(cos_t);
+                for (texel, &(sin_p, cos_p)) in line.chunks_exact_mut(3).zip(&azimuths) {
+                    let d = [sin_t * sin_p, cos_t, -sin_t * cos_p];
+                    let rgb =
+                        yxy_to_display_linear_srgb(sky_row.yxy(angle_between(d, sun)), tonemap);
+                    for k in 0..3 {
+                        texel[k] = linear_to_srgb8(rgb[k]);
+                    }
+                }
             }
         }
     }
-    RgbImage::from_raw(w, h, pixels).expect("buffer has w·h·3 bytes")
+    RgbImage::from_raw(spec.width, spec.height, pixels).expect("buffer has w·h·3 bytes")
+}
+
+/// Exact linear → 8-bit sRGB encoding by table: the same code values as
+/// [`linear_to_srgb8`] (round to nearest of the IEC 61966-2-1 curve) without a `powf`
+/// per channel. A 4096-bin table gives the code at each bin's start; since every bin is
+/// narrower than the narrowest code interval (1/(255·12.92) ≈ 3.0e-4 in linear), at
+/// most one code boundary falls in a bin, settled by one comparison.
+#[derive(Debug, Clone)]
+pub struct Srgb8Encoder {
+    start_code: Vec<u8>,
+    /// `upper[k]`: the smallest linear value that encodes to k + 1 (k < 255).
+    upper: [f32; 256],
+}
+
+const SRGB8_BINS: usize = 4096;
+
+impl Default for Srgb8Encoder {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Srgb8Encoder {
+    /// Builds the tables (≈ 4 kB).
+    pub fn new() -> Self {
+        // Boundaries: the f32 value where the exact f64 rounding changes, found by
+        // bisection on f32 values so that the comparison below reproduces it exactly.
+        let mut upper = [f32::INFINITY; 256];
+        for k in 0..255u32 {
+            let (mut lo, mut hi) = (0.0f32, 1.0f32);
+            while f32::from_bits(lo.to_bits() + 1) < hi {
+                let mid = f32::from_bits((lo.to_bits() + hi.to_bits()) / 2);
+                if (linear_to_srgb8(mid as f64) as u32) > k {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            upper[k as usize] = hi;
+        }
+        let start_code = (0..SRGB8_BINS)
+            .map(|b| linear_to_srgb8(b as f64 / SRGB8_BINS as f64))
+            .collect();
+        Self { start_code, upper }
+    }
+
+    /// The 8-bit sRGB code of a linear value (clamped into [0, 1]).
+    #[inline]
+    pub fn encode(&self, c: f32) -> u8 {
+        let c = c.max(0.0).min(1.0);
+        let bin = ((c * SRGB8_BINS as f32) as usize).min(SRGB8_BINS - 1);
+        let code = self.start_code[bin];
+        code + (c >= self.upper[code as usize]) as u8
+    }
 }
 
 /// Encodes an image as PNG (fast deflate, adaptive filters: sky gradients compress well).

@@ -2,7 +2,7 @@
 //! types. Nothing below this module sees a flag string.
 
 use clap::Parser;
-use domegen::bake::{ColourEncoding, TextureSpec};
+use domegen::bake::{ColourEncoding, Precision, TextureSpec};
 use domegen::colour::Tonemap;
 use domegen::dome::DomeSpec;
 use domegen::generate::{self, DomeSettings, PreviewRequest};
@@ -84,6 +84,11 @@ pub struct RawArgs {
     /// integers, smaller). Values are linear in every case.
     #[arg(long = "color-format", default_value = "float", value_name = "FORMAT", value_parser = ["float", "unorm16", "unorm8"])]
     pub color_format: String,
+
+    /// Arithmetic of the sky evaluation: f32 (the vectorised kernel, within 2e-6 of f64
+    /// in linear RGB) or f64 (the reference path, about 8x slower).
+    #[arg(long, default_value = "f32", value_name = "PRECISION", value_parser = ["f32", "f64"])]
+    pub precision: String,
 
     /// Also write an all-sky chart PNG of what the file shows: zenith at the centre,
     /// horizon on the rim, north at the top, east on the left (as seen looking up).
@@ -223,6 +228,11 @@ fn validate(raw: RawArgs) -> Result<Args, String> {
             texture,
             colour_encoding,
             tonemap: Tonemap::Seed,
+            precision: if raw.precision == "f64" {
+                Precision::F64
+            } else {
+                Precision::F32
+            },
         },
         output: raw.output,
         preview,

@@ -211,6 +211,9 @@ pub struct DomeMesh {
     pub indices: Vec<u32>,
     /// Rows of vertices of equal zenith angle, zenith first.
     pub rows: Vec<VertexRow>,
+    /// Compass azimuth (radians) of column `j` of every ring; the seam column of the
+    /// seamed layout repeats 0. Zenith-row vertices have no meaningful azimuth.
+    pub ring_azimuths: Vec<f64>,
     /// Component-wise minimum of `positions` (exact f32).
     pub min: [f32; 3],
     /// Component-wise maximum of `positions` (exact f32).
@@ -241,15 +244,17 @@ impl DomeMesh {
             }
         }
         // Rings.
-        let azimuths: Vec<(f64, f64)> = (0..spec.ring_vertices())
+        // The seam column (j = M, seamed layout only) repeats north exactly.
+        let ring_azimuths: Vec<f64> = (0..spec.ring_vertices())
             .map(|j| {
                 if j == m as u64 {
-                    (0.0, 1.0) // the seam repeats north exactly
+                    0.0
                 } else {
-                    (TAU * j as f64 / m as f64).sin_cos()
+                    TAU * j as f64 / m as f64
                 }
             })
             .collect();
+        let azimuths: Vec<(f64, f64)> = ring_azimuths.iter().map(|a| a.sin_cos()).collect();
         for i in 1..=n {
             let zenith = spec.ring_zenith(i);
             let (sin_t, cos_t) = sin_cos_zenith(zenith);
@@ -313,6 +318,7 @@ impl DomeMesh {
             texcoords,
             indices,
             rows,
+            ring_azimuths,
             min,
             max,
         }

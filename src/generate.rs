@@ -5,7 +5,7 @@
 //! requested, the texture (and no vertex colours) when one is, the preview only when
 //! asked for.
 
-use crate::bake::{self, ColourEncoding, PreviewSource, TextureSpec};
+use crate::bake::{self, ColourEncoding, Precision, PreviewSource, TextureSpec};
 use crate::colour::Tonemap;
 use crate::dome::{DomeMesh, DomeSpec};
 use crate::error::Error;
@@ -26,6 +26,8 @@ pub struct DomeSettings {
     pub colour_encoding: ColourEncoding,
     /// The display tone map.
     pub tonemap: Tonemap,
+    /// The arithmetic of the sky evaluation.
+    pub precision: Precision,
 }
 
 /// The baked sky of one dome: what goes into the file.
@@ -91,6 +93,7 @@ pub fn provenance(
     put("segments", settings.dome.segments().into());
     put("radius_m", settings.dome.radius_m().into());
     put("tonemap", settings.tonemap.name().into());
+    put("precision", settings.precision.name().into());
     put("luminance_unit", "kcd/m2".into());
     put(
         "colour_space",
@@ -111,7 +114,7 @@ pub fn provenance(
 pub fn bake(sky: &Preetham1999, mesh: &DomeMesh, settings: &DomeSettings) -> Result<Baked, Error> {
     match settings.texture {
         Some(spec) => {
-            let img = bake::bake_texture(sky, spec, settings.tonemap);
+            let img = bake::bake_texture(sky, spec, settings.tonemap, settings.precision);
             let png = bake::encode_png(&img).map_err(|e| Error::Encode(e.to_string()))?;
             Ok(Baked {
                 colours: None,
@@ -119,7 +122,12 @@ pub fn bake(sky: &Preetham1999, mesh: &DomeMesh, settings: &DomeSettings) -> Res
             })
         }
         None => Ok(Baked {
-            colours: Some(bake::bake_vertex_colours(sky, mesh, settings.tonemap)),
+            colours: Some(bake::bake_vertex_colours(
+                sky,
+                mesh,
+                settings.tonemap,
+                settings.precision,
+            )),
             texture: None,
         }),
     }

@@ -8,6 +8,7 @@
 //! - [`frame`]: the direction frame and angles (+Y up, north = −Z, east = +X);
 //! - [`sky`]: the Preetham 1999 model (knows nothing of meshes, images or glTF);
 //! - [`dome`]: hemisphere tessellation;
+//! - [`fast`]: the vectorisable f32 sky kernel for row-structured grids;
 //! - [`bake`]: vertex colours, textures and the preview chart from a sky and a dome;
 //! - [`glb`]: glTF writing and verification by reading back;
 //! - [`output`]: atomic file writes;
@@ -21,6 +22,7 @@
 //!     texture: None,
 //!     colour_encoding: ColourEncoding::Float,
 //!     tonemap: Tonemap::Seed,
+//!     precision: Default::default(),
 //! };
 //! let report = generate::generate(&sky, &settings, "sky.glb".as_ref(), None)?;
 //! println!("{} vertices", report.vertices);
@@ -32,6 +34,7 @@ pub mod bake;
 pub mod colour;
 pub mod dome;
 pub mod error;
+pub mod fast;
 pub mod frame;
 pub mod generate;
 pub mod glb;

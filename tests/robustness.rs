@@ -6,7 +6,9 @@
 //! `DOMEGEN_PROPTEST_SEED=<u64>`), so a failure is reproducible from the log.
 
 mod common;
-use domegen::bake::{bake_texture, bake_vertex_colours, display_linear_rgb, TextureSpec};
+use domegen::bake::{
+    bake_texture, bake_vertex_colours, display_linear_rgb, Precision, TextureSpec,
+};
 use domegen::colour::{xyy_to_xyz, xyz_to_linear_srgb, Tonemap, Yxy};
 use domegen::dome::{DomeMesh, DomeSpec};
 use domegen::frame::{angle_between, SkyAngles};
@@ -140,10 +142,15 @@ fn baked_colours_and_texels_are_always_valid() {
             )
             .unwrap();
             let mesh = DomeMesh::new(DomeSpec::new(m, Some(n), 1.0, false).unwrap());
-            for c in bake_vertex_colours(&sky, &mesh, Tonemap::Seed) {
+            for c in bake_vertex_colours(&sky, &mesh, Tonemap::Seed, Precision::F32) {
                 prop_assert!(finite_in_unit(c.map(f64::from)), "{c:?}");
             }
-            let img = bake_texture(&sky, TextureSpec::new(tw, th).unwrap(), Tonemap::Seed);
+            let img = bake_texture(
+                &sky,
+                TextureSpec::new(tw, th).unwrap(),
+                Tonemap::Seed,
+                Precision::F32,
+            );
             prop_assert_eq!(img.dimensions(), (tw, th));
             Ok(())
         },
@@ -168,8 +175,8 @@ fn sun_at_zenith() {
     }
     let mesh = DomeMesh::new(DomeSpec::new(48, None, 1.0, false).unwrap());
     assert_eq!(
-        bake_vertex_colours(&a, &mesh, Tonemap::Seed),
-        bake_vertex_colours(&b, &mesh, Tonemap::Seed)
+        bake_vertex_colours(&a, &mesh, Tonemap::Seed, Precision::F32),
+        bake_vertex_colours(&b, &mesh, Tonemap::Seed, Precision::F32)
     );
     // The zenith view looks straight at the sun: finite and the brightest point.
     let zen = a.yxy([0.0, 1.0, 0.0]).luminance;
@@ -274,14 +281,19 @@ fn corners_of_the_domain() {
     for t in [1.7, 10.0] {
         for zd in [0.0, 90.0] {
             let sky = Preetham1999::new(t, sun_from_degrees(zd, 123.0)).unwrap();
-            let colours = bake_vertex_colours(&sky, &mesh, Tonemap::Seed);
+            let colours = bake_vertex_colours(&sky, &mesh, Tonemap::Seed, Precision::F32);
             assert!(
                 colours.iter().all(|c| finite_in_unit(c.map(f64::from))),
                 "T={t} θs={zd}"
             );
             let y = sky.zenith().luminance;
             assert!(y.is_finite() && y > 0.0, "Y_z at T={t} θs={zd}: {y}");
-            let img = bake_texture(&sky, TextureSpec::new(64, 16).unwrap(), Tonemap::Seed);
+            let img = bake_texture(
+                &sky,
+                TextureSpec::new(64, 16).unwrap(),
+                Tonemap::Seed,
+                Precision::F32,
+            );
             assert_eq!(img.dimensions(), (64, 16));
         }
     }
@@ -441,6 +453,7 @@ fn minimal_large_and_extreme_meshes_write_and_verify() {
             texture: None,
             colour_encoding: Default::default(),
             tonemap: Tonemap::Seed,
+            precision: Default::default(),
         };
         let path = dir.path().join(name);
         let report = generate(&sky, &settings, &path, None).unwrap();

@@ -1,0 +1,216 @@
+#!/usr/bin/env bash
+# Real-client checks of domegen's output (issue 6): Khronos glTF-Validator, three.js under
+# Node, three.js in headless Chromium, Blender (PyPI bpy) and OpenSceneGraph.
+#
+#   bash .ci/clients.sh install            install what the checks need (clean Debian machine)
+#   bash .ci/clients.sh run [DOMEGEN]      generate the grid of outputs and run every check
+#   bash .ci/clients.sh [DOMEGEN]          both
+#
+# DOMEGEN defaults to target/release/domegen. Outputs go to out/clients/ (the .glb grid,
+# validator reports, per-file screenshots); out/browser-zenith.png and out/browser-horizon.png
+# are the browser screenshots of the default dome. Exits non-zero if any client check fails.
+# Blender: when bpy cannot be installed or imported the step prints "SKIPPED: Blender checks";
+# that is a failure when CI=true or DOMEGEN_REQUIRE_BLENDER=1 (bpy installs there), and only
+# a loud skip otherwise. OSG: the .osgt files come from `domegen --osgt`; until the binary has
+# that flag the step says so loudly and checks src/osgt.rs through a small rustc-built harness
+# on the grid's geometry instead.
+set -uo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+CLIENTS="$ROOT/clients"
+OUT="$ROOT/out/clients"
+BPY_VERSION="5.0.1"
+BPY_VENV="${DOMEGEN_BPY_VENV:-${XDG_CACHE_HOME:-$HOME/.cache}/domegen/bpy-$BPY_VERSION-venv}"
+if [ "${CI:-}" = "true" ] || [ "${DOMEGEN_REQUIRE_BLENDER:-0}" = "1" ]; then REQUIRE_BLENDER=1; else REQUIRE_BLENDER=0; fi
+
+banner() { printf '\n==== %s\n' "$*"; }
+now() { date +%s.%N; }
+secs() { awk -v a="$1" -v b="$(now)" 'BEGIN{printf "%.1f", b-a}'; }
+
+find_python311() {
+  local c
+  for c in python3.11 /usr/bin/python3.11 python3; do
+    if command -v "$c" >/dev/null 2>&1 && "$c" -c 'import sys, venv, ensurepip; assert sys.version_info[:2] == (3, 11)' 2>/dev/null; then
+      command -v "$c"; return 0
+    fi
+  done
+  return 1
+}
+
+do_install() {
+  local t0 rc=0 py
+  banner "install: Debian packages (chromium, openscenegraph, xvfb, x11-apps)"
+  t0=$(now)
+  export DEBIAN_FRONTEND=noninteractive
+  if ! apt-get update -qq; then echo "FAIL install: apt-get update"; rc=1; fi
+  # chromium: the browser test; openscenegraph: osgconv/osgviewer; xvfb + x11-apps (xwd):
+  # the osgviewer screenshot.
+  if ! apt-get install -y -qq chromium openscenegraph xvfb x11-apps >/tmp/domegen-apt.log 2>&1; then
+    tail -20 /tmp/domegen-apt.log; echo "FAIL install: apt-get install"; rc=1
+  fi
+  echo "apt: $(secs "$t0") s; $(/usr/bin/chromium --version 2>/dev/null | head -1); osgconv $(command -v osgconv || echo missing)"
+
+  banner "install: npm ci (clients/package-lock.json: gltf-validator, three, playwright-core)"
+  t0=$(now)
+  if ! (cd "$CLIENTS" && npm ci --no-audit --no-fund --loglevel=error); then echo "FAIL install: npm ci"; rc=1; fi
+  echo "npm: $(secs "$t0") s"
+
+  banner "install: bpy==$BPY_VERSION (Blender as a Python module) in $BPY_VENV"
+  t0=$(now)
+  if [ -x "$BPY_VENV/bin/python" ] && "$BPY_VENV/bin/python" -c "import bpy, sys; sys.exit(bpy.app.version_string != '$BPY_VERSION')" >/dev/null 2>&1; then
+    echo "bpy $BPY_VERSION already installed"
+  elif ! py="$(find_python311)"; then
+    echo "WARNING install: no Python 3.11 with venv: Blender checks will be SKIPPED"
+    [ $REQUIRE_BLENDER = 1 ] && rc=1
+  else
+    rm -rf "$BPY_VENV"
+    if "$py" -m venv "$BPY_VENV" && "$BPY_VENV/bin/python" -m pip install -q --disable-pip-version-check "bpy==$BPY_VERSION"; then
+      echo "bpy installed with $py"
+    else
+      echo "WARNING install: pip install bpy==$BPY_VERSION failed: Blender checks will be SKIPPED"
+      [ $REQUIRE_BLENDER = 1 ] && rc=1
+    fi
+  fi
+  echo "bpy: $(secs "$t0") s"
+  return $rc
+}
+
+# ---------------------------------------------------------------------------------------- run
+declare -A RESULT TIME
+record() { RESULT[$1]="$2"; TIME[$1]="$3"; }
+
+do_run() {
+  local D="${1:-$ROOT/target/release/domegen}" t0 rc n
+  case "$D" in /*) ;; *) D="$ROOT/$D" ;; esac
+  if [ ! -x "$D" ]; then echo "FAIL clients: domegen binary not found at $D (build it first: cargo build --release)"; return 1; fi
+  export PATH="$CLIENTS/node_modules/.bin:$PATH"
+  if [ ! -d "$CLIENTS/node_modules/three" ]; then echo "FAIL clients: $CLIENTS/node_modules missing (run: bash .ci/clients.sh install)"; return 1; fi
+
+  banner "generate the grid of outputs with $D"
+  t0=$(now)
+  rm -rf "$OUT"
+  mkdir -p "$OUT/glb" "$OUT/osgt"
+  local has_osgt=0
+  if "$D" --help 2>&1 | grep -q -- --osgt; then has_osgt=1; fi
+  local gen_fail=0 count=0 osgt_count=0
+  # gen NAME ARGS... : one domegen run; untextured runs also write NAME.osgt when supported
+  gen() {
+    local name="$1"; shift
+    local extra=()
+    if [ $has_osgt = 1 ] && [[ " $* " != *" --texture "* ]]; then extra=(--osgt "$OUT/osgt/$name.osgt"); fi
+    if "$D" "$@" "${extra[@]}" "$OUT/glb/$name.glb" >"$OUT/glb/$name.log" 2>&1 && [ -s "$OUT/glb/$name.glb" ]; then
+      count=$((count + 1)); [ ${#extra[@]} -gt 0 ] && osgt_count=$((osgt_count + 1))
+    else
+      echo "FAIL generate $name: domegen $* ${extra[*]}"; sed 's/^/       /' "$OUT/glb/$name.log" | tail -5; gen_fail=1
+    fi
+  }
+  gen default                                          # every default: 64 segments, sun 45,180, T 3, float
+  # Suns (zenith, mid, low, on the horizon, and east/north for Blender's frame check) x the
+  # ends of the turbidity domain, 64 segments, float COLOR_0.
+  local sun T
+  for sun in 0,0 45,180 80,90 90,270 60,90 60,0; do
+    for T in 1.7 10; do gen "sun${sun/,/-}_T${T}" --sun "$sun" --turbidity "$T"; done
+  done
+  # Tessellations (smallest, default, past the u16 index limit: 65537 vertices) x every
+  # colour encoding, and the texture.
+  local tess fmt
+  for tess in "3 1" "64 16" "512 128"; do
+    set -- $tess
+    for fmt in float unorm16 unorm8; do gen "seg$1-$2_${fmt}" --segments "$1" --rings "$2" --color-format "$fmt"; done
+    gen "seg$1-$2_tex256x64" --segments "$1" --rings "$2" --texture 256x64
+  done
+  # The texture with each sun (the seam, the horizon, the sun's glow in the texels).
+  for sun in 0,0 45,180 80,90 90,270; do gen "sun${sun/,/-}_T3_tex256x64" --sun "$sun" --texture 256x64; done
+  # Domain corners together.
+  gen "seg512-128_T10_sun90-270_unorm16" --segments 512 --rings 128 --turbidity 10 --sun 90,270 --color-format unorm16
+  gen "seg3-1_T1.7_sun0-0_tex256x64" --segments 3 --rings 1 --turbidity 1.7 --sun 0,0 --texture 256x64
+  local gen_time; gen_time=$(secs "$t0")
+  echo "generated $count .glb files ($osgt_count .osgt) in $gen_time s"
+  record generate "$([ $gen_fail = 0 ] && echo PASS || echo FAIL) ($count files)" "$gen_time"
+
+  banner "Khronos glTF-Validator"
+  t0=$(now)
+  node "$CLIENTS/validate.mjs" --expect "$count" --reports "$OUT/validator" "$OUT/glb"; rc=$?
+  record validator "$([ $rc = 0 ] && echo PASS || echo FAIL) ($count files, 0 errors and 0 warnings required; negative tests)" "$(secs "$t0")"
+
+  banner "three.js GLTFLoader under Node"
+  t0=$(now)
+  node "$CLIENTS/three_check.mjs" --expect "$count" "$OUT/glb"; rc=$?
+  record three "$([ $rc = 0 ] && echo PASS || echo FAIL) ($count files)" "$(secs "$t0")"
+
+  banner "headless Chromium + three.js (screenshots: out/browser-zenith.png, out/browser-horizon.png)"
+  t0=$(now)
+  local others=()
+  while IFS= read -r f; do others+=("$f"); done < <(ls "$OUT"/glb/*.glb | grep -v '/default.glb$')
+  node "$CLIENTS/browser_test.mjs" --shots "$ROOT/out" "$OUT/glb/default.glb" "${others[@]}" >"$OUT/browser.log" 2>&1; rc=$?
+  cat "$OUT/browser.log"
+  mkdir -p "$OUT/browser"; mv "$ROOT"/out/browser-*-*.png "$OUT/browser/" 2>/dev/null
+  n=$(grep -c '^SKIPPED' "$OUT/browser.log")
+  record browser "$([ $rc = 0 ] && echo PASS || echo FAIL) ($((count - n)) files pixel-checked, $n too coarse for SwiftShader skipped)" "$(secs "$t0")"
+
+  banner "Blender (bpy $BPY_VERSION, its glTF importer)"
+  t0=$(now)
+  local bpy_python="$BPY_VENV/bin/python"
+  [ -x "$bpy_python" ] || bpy_python="$(find_python311 || echo python3)"
+  "$bpy_python" "$CLIENTS/blender_check.py" --expect "$count" "$OUT/glb"; rc=$?
+  if [ $rc = 77 ]; then
+    if [ $REQUIRE_BLENDER = 1 ]; then
+      echo "FAIL: Blender checks were SKIPPED, but CI=true / DOMEGEN_REQUIRE_BLENDER=1 requires them"
+      record blender "FAIL (SKIPPED: bpy not available, required here)" "$(secs "$t0")"
+    else
+      record blender "SKIPPED (bpy not available; set up with: bash .ci/clients.sh install)" "$(secs "$t0")"
+    fi
+  else
+    record blender "$([ $rc = 0 ] && echo PASS || echo FAIL) ($count files)" "$(secs "$t0")"
+  fi
+
+  banner "OpenSceneGraph (osgconv, osgviewer under Xvfb)"
+  t0=$(now)
+  local shot_args=()
+  if command -v xvfb-run >/dev/null && command -v xwd >/dev/null; then shot_args=(--screenshot "$OUT/osg"); fi
+  if [ $has_osgt = 1 ]; then
+    bash "$CLIENTS/osg_check.sh" --expect "$osgt_count" --self-test "${shot_args[@]}" "$OUT"/osgt/*.osgt; rc=$?
+    record osg "$([ $rc = 0 ] && echo PASS || echo FAIL) ($osgt_count .osgt from domegen --osgt)" "$(secs "$t0")"
+  else
+    echo "=================================================================="
+    echo "SKIPPED: OSG check of domegen's own .osgt output: '$D --help' has no --osgt flag yet."
+    echo "Checking src/osgt.rs through clients/dev/osgt_harness.rs on the grid's geometry instead."
+    echo "=================================================================="
+    local H="$OUT/osgt-harness/osgt_harness" hf=0 list=()
+    mkdir -p "$OUT/osgt-harness"
+    if ! CARGO_PKG_VERSION="$(sed -n 's/^version = "\(.*\)"/\1/p' "$ROOT/Cargo.toml" | head -1)" \
+         rustc --edition 2021 -O "$CLIENTS/dev/osgt_harness.rs" -o "$H" 2>"$OUT/osgt-harness/rustc.log"; then
+      cat "$OUT/osgt-harness/rustc.log"; hf=1
+    fi
+    for name in default seg3-1_float seg512-128_unorm8 sun80-90_T10 sun90-270_T1.7; do
+      [ $hf = 0 ] || break
+      node "$CLIENTS/dev/glb_to_mesh.mjs" "$OUT/glb/$name.glb" "$OUT/osgt-harness/$name.mesh" &&
+        "$H" "$OUT/osgt-harness/$name.mesh" "$OUT/osgt/$name.osgt" && list+=("$OUT/osgt/$name.osgt") || hf=1
+    done
+    "$H" "$OUT/osgt-harness/default.mesh" "$OUT/osgt/default_zup.osgt" --z-up && list+=("$OUT/osgt/default_zup.osgt") || hf=1
+    if [ $hf = 0 ]; then
+      bash "$CLIENTS/osg_check.sh" --expect 6 --self-test "${shot_args[@]}" "${list[@]}"; rc=$?
+    else
+      echo "FAIL: could not build or run the osgt harness"; rc=1
+    fi
+    record osg "$([ $rc = 0 ] && echo PASS || echo FAIL) (src/osgt.rs via harness, ${#list[@]} files; domegen --osgt: SKIPPED, flag missing)" "$(secs "$t0")"
+  fi
+
+  banner "summary"
+  local k fail=0
+  for k in generate validator three browser blender osg; do
+    printf '%-10s %-6ss  %s\n' "$k" "${TIME[$k]:-?}" "${RESULT[$k]:-NOT RUN}"
+    case "${RESULT[$k]:-FAIL}" in PASS*|SKIPPED*) ;; *) fail=1 ;; esac
+  done
+  local passed=0 failed=0 skipped=0
+  for k in generate validator three browser blender osg; do
+    case "${RESULT[$k]:-FAIL}" in PASS*) passed=$((passed + 1)) ;; SKIPPED*) skipped=$((skipped + 1)) ;; *) failed=$((failed + 1)) ;; esac
+  done
+  echo "clients: $passed passed, $failed failed, $skipped skipped"
+  return $fail
+}
+
+case "${1:-}" in
+  install) do_install ;;
+  run) shift; do_run "$@" ;;
+  *) do_install || echo "WARNING: install step reported problems (see above)"; do_run "$@" ;;
+esac

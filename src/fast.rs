@@ -1,0 +1,315 @@
+//! A vectorisable f32 evaluation of the sky on grids laid out by rows of equal zenith
+//! angle (dome rings, texture rows): the same formulas as [`crate::sky`] and
+//! [`crate::colour`], arranged so the per-direction work is a few multiply-adds,
+//! two short polynomials and no branches.
+//!
+//! What is hoisted:
+//! - per sky: f32 copies of the Perez C, D, E coefficients, `sin θs`, the tone map;
+//! - per row (θ fixed): the gradation `zenith_value · (1 + A e^(B/cos θ)) / F(0, θs)`
+//!   for Y, x, y, evaluated in f64 with the exact horizon limit, plus
+//!   `hav(θ − θs)` and `sin θ sin θs`;
+//! - per column (φ fixed, shared by every row): `hav(φ − φs)`.
+//!
+//! Per direction, γ comes from the haversine form of the spherical law of cosines,
+//! `hav γ = hav(θ − θs) + sin θ sin θs · hav(φ − φs)`, `γ = 2 asin √(hav γ)`,
+//! `cos γ = 1 − 2 hav γ`, which stays accurate at γ → 0 (no `acos` of a rounded dot
+//! product). `exp` and `expm1` go through `2^x` with a degree-5 polynomial, `asin` is
+//! Cephes' single-precision minimax polynomial (all ≈ 1–2 ulp); the tone map uses `expm1` so that small
+//! luminances keep their relative precision. The deviation from the f64 path over the
+//! whole domain is measured in `tests/fast_path.rs` and reported in the README.
+
+use crate::colour::{Tonemap, MIN_CHROMATICITY_Y, SEED_TONEMAP_SCALE_KCD, XYZ_TO_LINEAR_SRGB};
+use crate::frame::sin_cos_zenith;
+use crate::sky::Preetham1999;
+
+/// `hav x = sin²(x/2)`, in f64.
+fn hav(x: f64) -> f64 {
+    let s = (0.5 * x).sin();
+    s * s
+}
+
+/// Per-sky constants of the f32 kernel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SkyKernelF32 {
+    c: [f32; 3],
+    /// Perez D · log₂e, so that `e^(Dγ) = 2^(D'γ)`.
+    d: [f32; 3],
+    e: [f32; 3],
+    sun_zenith: f64,
+    sun_azimuth: f64,
+    sin_sun_zenith: f64,
+    gradation: [(f64, f64); 3],
+    scale: [f64; 3],
+    /// log₂e / 25 kcd/m²: the seed tone map as `1 − 2^(−Y·s)`.
+    tonemap_inv_scale: f32,
+    matrix: [[f32; 3]; 3],
+}
+
+/// Per-row constants (θ fixed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowConstants {
+    k: [f32; 3],
+    hav_dz: f32,
+    sin_product: f32,
+}
+
+impl SkyKernelF32 {
+    /// Precomputes the kernel for a sky and a tone map.
+    pub fn new(sky: &Preetham1999, tonemap: Tonemap) -> Self {
+        let co = sky.coefficients();
+        let z = sky.zenith();
+        let zenith_values = [z.luminance, z.x, z.y];
+        let sun = sky.sun();
+        let scale = std::array::from_fn(|i| zenith_values[i] / co[i].perez(1.0, sun.zenith));
+        let Tonemap::Seed = tonemap;
+        Self {
+            c: co.map(|k| k.c as f32),
+            d: co.map(|k| (k.d * std::f64::consts::LOG2_E) as f32),
+            e: co.map(|k| k.e as f32),
+            sun_zenith: sun.zenith,
+            sun_azimuth: sun.azimuth,
+            sin_sun_zenith: sin_cos_zenith(sun.zenith).0,
+            gradation: co.map(|k| (k.a, k.b)),
+            scale,
+            tonemap_inv_scale: (std::f64::consts::LOG2_E / SEED_TONEMAP_SCALE_KCD) as f32,
+            matrix: XYZ_TO_LINEAR_SRGB.map(|r| r.map(|v| v as f32)),
+        }
+    }
+
+    /// `hav(φ − φs)` for each column azimuth (radians): the per-column table shared by
+    /// every row of a grid.
+    pub fn azimuth_table(&self, azimuths: impl IntoIterator<Item = f64>) -> Vec<f32> {
+        azimuths
+            .into_iter()
+            .map(|phi| hav(phi - self.sun_azimuth) as f32)
+            .collect()
+    }
+
+    /// The constants of the row at zenith angle θ (radians); the gradation factor is
+    /// evaluated in f64 with the exact horizon limit.
+    pub fn row(&self, zenith: f64) -> RowConstants {
+        let (sin_t, cos_t) = sin_cos_zenith(zenith);
+        let k = std::array::from_fn(|i| {
+            let (a, b) = self.gradation[i];
+            let g = if cos_t > 0.0 {
+                1.0 + a * (b / cos_t).exp()
+            } else {
+                1.0
+            };
+            (self.scale[i] * g) as f32
+        });
+        RowConstants {
+            k,
+            hav_dz: hav(zenith - self.sun_zenith) as f32,
+            sin_product: (sin_t * self.sin_sun_zenith) as f32,
+        }
+    }
+
+    /// Evaluates one row: `out[j]` gets the clamped linear sRGB of the direction at
+    /// this row's θ and the azimuth whose `hav(φ − φs)` is `hav_azimuth[j]`.
+    ///
+    /// Works in blocks of [`LANES`] directions, each stage a fixed-length loop that the
+    /// compiler turns into SIMD instructions (SSE2 in a default build).
+    pub fn eval_row(&self, row: &RowConstants, hav_azimuth: &[f32], out: &mut [[f32; 3]]) {
+        let n = hav_azimuth.len().min(out.len());
+        let (hav_azimuth, out) = (&hav_azimuth[..n], &mut out[..n]);
+        let mut blocks_in = hav_azimuth.chunks_exact(LANES);
+        let mut blocks_out = out.chunks_exact_mut(LANES);
+        for (hin, o) in (&mut blocks_in).zip(&mut blocks_out) {
+            let hin: &[f32; LANES] = hin.try_into().expect("exact chunk");
+            let rgb = self.eval_block(row, hin);
+            for l in 0..LANES {
+                o[l] = [rgb[0][l], rgb[1][l], rgb[2][l]];
+            }
+        }
+        for (o, &h) in blocks_out
+            .into_remainder()
+            .iter_mut()
+            .zip(blocks_in.remainder())
+        {
+            *o = self.eval(row, h);
+        }
+    }
+
+    /// Evaluates one direction of a row (see [`SkyKernelF32::eval_row`]).
+    pub fn eval(&self, row: &RowConstants, hav_azimuth: f32) -> [f32; 3] {
+        let mut h = [0.0f32; LANES];
+        h[0] = hav_azimuth;
+        let rgb = self.eval_block(row, &h);
+        [rgb[0][0], rgb[1][0], rgb[2][0]]
+    }
+
+    /// One block of directions, as planar R, G, B.
+    #[inline(always)]
+    fn eval_block(&self, row: &RowConstants, hav_azimuth: &[f32; LANES]) -> [[f32; LANES]; 3] {
+        type V = [f32; LANES];
+        let mut gamma: V = [0.0; LANES];
+        let mut cos2: V = [0.0; LANES];
+        for l in 0..LANES {
+            let h = (row.hav_dz + row.sin_product * hav_azimuth[l])
+                .max(0.0)
+                .min(1.0);
+            gamma[l] = 2.0 * asin_f32(h.sqrt());
+            let cos_gamma = 1.0 - 2.0 * h;
+            cos2[l] = cos_gamma * cos_gamma;
+        }
+        let mut yxy: [V; 3] = [[0.0; LANES]; 3];
+        for i in 0..3 {
+            let (k, c, d, e) = (row.k[i], self.c[i], self.d[i], self.e[i]);
+            for l in 0..LANES {
+                yxy[i][l] = k * (1.0 + c * exp2_in_range(d * gamma[l]) + e * cos2[l]);
+            }
+        }
+        let mut xyz: [V; 3] = [[0.0; LANES]; 3];
+        for l in 0..LANES {
+            let mapped = -exp2m1_f32(-yxy[0][l] * self.tonemap_inv_scale);
+            let (x, y) = (yxy[1][l], yxy[2][l]);
+            let valid = y > MIN_CHROMATICITY_Y as f32;
+            let s = if valid { mapped / y } else { 0.0 };
+            xyz[0][l] = x * s;
+            xyz[1][l] = if valid { mapped } else { 0.0 };
+            xyz[2][l] = (1.0 - x - y) * s;
+        }
+        let m = &self.matrix;
+        let mut rgb: [V; 3] = [[0.0; LANES]; 3];
+        for r in 0..3 {
+            for l in 0..LANES {
+                let v = m[r][0] * xyz[0][l] + m[r][1] * xyz[1][l] + m[r][2] * xyz[2][l];
+                rgb[r][l] = v.max(0.0).min(1.0);
+            }
+        }
+        rgb
+    }
+}
+
+/// Directions evaluated together by [`SkyKernelF32::eval_row`].
+pub const LANES: usize = 16;
+
+const LOG2E: f32 = std::f32::consts::LOG2_E;
+/// Round-to-nearest by adding and subtracting 1.5·2²³ (vectorises; no libm call).
+const ROUND_MAGIC: f32 = 12_582_912.0;
+
+/// `(2ⁿ, f)` with `x = n + f`, n an integer, |f| ≤ ½ (x clamped to [−126, 127]).
+///
+/// `n` is rounded by adding 1.5·2²³, which leaves it in the low mantissa bits; `2ⁿ` is
+/// built from those bits with an integer add and a shift, so no float → int conversion
+/// (and its saturation checks) is needed.
+#[inline(always)]
+fn split_exp2(x: f32) -> (f32, f32) {
+    split_exp2_in_range(x.max(-126.0).min(127.0))
+}
+
+/// [`split_exp2`] for arguments already known to lie in [−126, 127].
+#[inline(always)]
+fn split_exp2_in_range(x: f32) -> (f32, f32) {
+    let t = x + ROUND_MAGIC;
+    let f = x - (t - ROUND_MAGIC);
+    let n_bits = t.to_bits().wrapping_sub(ROUND_MAGIC.to_bits());
+    (f32::from_bits(n_bits.wrapping_add(127) << 23), f)
+}
+
+/// `q(f) = (2^f − 1) / f` on |f| ≤ ½: degree-5 Chebyshev fit (coefficients in
+/// `tests/reference/fit_exp2.py`), relative error of `f·q(f)` ≈ 1.3e-8 before f32 rounding.
+#[inline(always)]
+fn exp2m1_over_f(f: f32) -> f32 {
+    let q = 1.546_144_7e-4f32;
+    let q = q * f + 1.339_086_7e-3;
+    let q = q * f + 9.618_057e-3;
+    let q = q * f + 5.550_357e-2;
+    let q = q * f + 2.402_265_1e-1;
+    q * f + 6.931_472e-1
+}
+
+/// `2^x` in f32 (≈ 1 ulp), branch-free.
+#[inline(always)]
+pub fn exp2_f32(x: f32) -> f32 {
+    let (scale, f) = split_exp2(x);
+    scale + scale * (f * exp2m1_over_f(f))
+}
+
+/// `2^x` for x known to lie in [−126, 127] (no clamp): the Perez `e^(Dγ)` terms,
+/// whose argument `D·log₂e·γ` lies in [−12, 0] over the whole domain.
+#[inline(always)]
+fn exp2_in_range(x: f32) -> f32 {
+    let (scale, f) = split_exp2_in_range(x);
+    scale + scale * (f * exp2m1_over_f(f))
+}
+
+/// `2^x − 1` in f32, keeping relative precision for small |x|, branch-free.
+#[inline(always)]
+pub fn exp2m1_f32(x: f32) -> f32 {
+    let (scale, f) = split_exp2(x);
+    scale * (f * exp2m1_over_f(f)) + (scale - 1.0)
+}
+
+/// `e^x` in f32 (≈ 1–2 ulp on [−87, 88]), branch-free.
+#[inline(always)]
+pub fn exp_f32(x: f32) -> f32 {
+    exp2_f32(x * LOG2E)
+}
+
+/// `e^x − 1` in f32, keeping relative precision for small |x|, branch-free.
+#[inline(always)]
+pub fn expm1_f32(x: f32) -> f32 {
+    exp2m1_f32(x * LOG2E)
+}
+
+/// `asin x` for x in [0, 1] in f32 (Cephes `asinf` minimax, ≈ 2.5e-7 relative), branch-free.
+#[inline(always)]
+pub fn asin_f32(x: f32) -> f32 {
+    let big = x > 0.5;
+    let z = if big { 0.5 * (1.0 - x) } else { x * x };
+    let s = if big { z.sqrt() } else { x };
+    let p = 4.216_32e-2f32;
+    let p = p * z + 2.418_131_1e-2;
+    let p = p * z + 4.547_002_6e-2;
+    let p = p * z + 7.495_300_3e-2;
+    let p = p * z + 1.666_675_2e-1;
+    let r = p * z * s + s;
+    if big {
+        std::f32::consts::FRAC_PI_2 - 2.0 * r
+    } else {
+        r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exp_family_against_f64() {
+        // 2^x and 2^x − 1 to ≈ 1 ulp; e^x adds the rounding of x·log₂e (∝ |x|).
+        let mut worst = [0.0f64; 4];
+        for i in 0..=200_000 {
+            let x = -20.0 + 30.0 * i as f64 / 200_000.0;
+            let x32 = x as f32 as f64;
+            let rel = |got: f32, want: f64| {
+                if want == 0.0 {
+                    0.0
+                } else {
+                    ((got as f64 - want) / want).abs()
+                }
+            };
+            worst[0] = worst[0].max(rel(exp2_f32(x32 as f32), x32.exp2()));
+            worst[1] = worst[1].max(rel(
+                exp2m1_f32(x32 as f32),
+                (x32 * std::f64::consts::LN_2).exp_m1(),
+            ));
+            if x.abs() <= 10.0 {
+                worst[2] = worst[2].max(rel(expm1_f32(x32 as f32), x32.exp_m1()));
+                worst[3] = worst[3].max(rel(exp_f32(x32 as f32), x32.exp()));
+            }
+        }
+        assert!(worst[0] < 2e-7, "exp2 rel error {}", worst[0]);
+        assert!(worst[1] < 3e-7, "exp2m1 rel error {}", worst[1]);
+        assert!(worst[2] < 1.2e-6, "expm1 rel error {}", worst[2]);
+        assert!(worst[3] < 1.2e-6, "exp rel error {}", worst[3]);
+        let mut worst_asin = 0.0f64;
+        for i in 1..=100_000 {
+            let x = (i as f64 / 100_000.0) as f32 as f64;
+            worst_asin = worst_asin.max(((asin_f32(x as f32) as f64 - x.asin()) / x.asin()).abs());
+        }
+        assert!(worst_asin < 4e-7, "asin rel error {worst_asin}");
+    }
+}
