@@ -216,7 +216,7 @@ fn exp2m1_over_f(f: f32) -> f32 {
     let q = q * f + 1.339_086_7e-3;
     let q = q * f + 9.618_057e-3;
     let q = q * f + 5.550_357e-2;
-    let q = q * f + 2.402_265_1e-1;
+    let q = q * f + 2.402_265e-1;
     q * f + 6.931_472e-1
 }
 
@@ -261,7 +261,7 @@ pub fn asin_f32(x: f32) -> f32 {
     let z = if big { 0.5 * (1.0 - x) } else { x * x };
     let s = if big { z.sqrt() } else { x };
     let p = 4.216_32e-2f32;
-    let p = p * z + 2.418_131_1e-2;
+    let p = p * z + 2.418_131e-2;
     let p = p * z + 4.547_002_6e-2;
     let p = p * z + 7.495_300_3e-2;
     let p = p * z + 1.666_675_2e-1;
