@@ -127,6 +127,13 @@ do_run() {
   echo "generated $count .glb files ($osgt_count .osgt) in $gen_time s"
   record generate "$([ $gen_fail = 0 ] && echo PASS || echo FAIL) ($count files)" "$gen_time"
 
+  banner "self-test: every check must reject deliberately broken files (clients/selftest.sh)"
+  t0=$(now)
+  local st_python="$BPY_VENV/bin/python"
+  [ -x "$st_python" ] || st_python="$(find_python311 || echo python3)"
+  bash "$CLIENTS/selftest.sh" "$st_python"; rc=$?
+  record selftest "$([ $rc = 0 ] && echo PASS || echo FAIL) (mock files: unaligned COLOR_0, outward faces, texture x COLOR_0, north on +Z)" "$(secs "$t0")"
+
   banner "Khronos glTF-Validator"
   t0=$(now)
   node "$CLIENTS/validate.mjs" --expect "$count" --reports "$OUT/validator" "$OUT/glb"; rc=$?
@@ -141,7 +148,7 @@ do_run() {
   t0=$(now)
   local others=()
   while IFS= read -r f; do others+=("$f"); done < <(ls "$OUT"/glb/*.glb | grep -v '/default.glb$')
-  node "$CLIENTS/browser_test.mjs" --shots "$ROOT/out" "$OUT/glb/default.glb" "${others[@]}" >"$OUT/browser.log" 2>&1; rc=$?
+  node "$CLIENTS/browser_test.mjs" --timeout 480 --shots "$ROOT/out" "$OUT/glb/default.glb" "${others[@]}" >"$OUT/browser.log" 2>&1; rc=$?
   cat "$OUT/browser.log"
   mkdir -p "$OUT/browser"; mv "$ROOT"/out/browser-*-*.png "$OUT/browser/" 2>/dev/null
   n=$(grep -c '^SKIPPED' "$OUT/browser.log")
@@ -197,12 +204,12 @@ do_run() {
 
   banner "summary"
   local k fail=0
-  for k in generate validator three browser blender osg; do
+  for k in generate selftest validator three browser blender osg; do
     printf '%-10s %-6ss  %s\n' "$k" "${TIME[$k]:-?}" "${RESULT[$k]:-NOT RUN}"
     case "${RESULT[$k]:-FAIL}" in PASS*|SKIPPED*) ;; *) fail=1 ;; esac
   done
   local passed=0 failed=0 skipped=0
-  for k in generate validator three browser blender osg; do
+  for k in generate selftest validator three browser blender osg; do
     case "${RESULT[$k]:-FAIL}" in PASS*) passed=$((passed + 1)) ;; SKIPPED*) skipped=$((skipped + 1)) ;; *) failed=$((failed + 1)) ;; esac
   done
   echo "clients: $passed passed, $failed failed, $skipped skipped"

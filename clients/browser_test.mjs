@@ -17,7 +17,8 @@
 // For a 9×9 grid of pixels plus the centre, three's camera gives the pixel's ray; the test
 // intersects that ray with the file's triangles (its own float64 code, lib/glb.mjs) and
 // interpolates COLOR_0 (linear) with the hit's barycentrics — what the rasterizer does — then
-// sRGB-encodes (IEC 61966-2-1). Textured files: the hit's interpolated TEXCOORD_0 samples the
+// sRGB-encodes (IEC 61966-2-1); where the ray passes through a shared edge or vertex, any of
+// the triangles there is accepted (the rasterizer's tie rule picks one). Textured files: the hit's interpolated TEXCOORD_0 samples the
 // file's decoded PNG bilinearly in linear light (three uploads it as sRGB8, so the GPU filters
 // in linear). Rays below the horizon must show the magenta background; rays within 0.5° of the
 // horizon edge are skipped (pixel coverage there is a rasterization detail).
@@ -32,7 +33,7 @@ import path from 'node:path';
 import http from 'node:http';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
-import { readGlb, readDome, readBufferView, rayHit, zenithVertex, srgbEncode, linearToSrgb8 } from './lib/glb.mjs';
+import { readGlb, readDome, readBufferView, rayHits, zenithVertex, srgbEncode, linearToSrgb8 } from './lib/glb.mjs';
 import { decodePng } from './lib/png.mjs';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
@@ -127,17 +128,24 @@ function expected(dome, tex, dir) {
   const elevDeg = (Math.asin(Math.max(-1, Math.min(1, dir[1]))) * 180) / Math.PI;
   if (elevDeg < -HORIZON_SKIP_DEG) return { kind: 'background' };
   if (Math.abs(elevDeg) <= HORIZON_SKIP_DEG) return { kind: 'skip' };
-  const hit = rayHit(dome.positions, dome.indices, dir);
-  if (!hit) return { kind: 'background' };
-  const vi = [0, 1, 2].map((j) => dome.indices[hit.tri * 3 + j]);
-  if (tex) {
-    let u = 0, v = 0;
-    vi.forEach((k, j) => { u += hit.bary[j] * dome.uvs[k][0]; v += hit.bary[j] * dome.uvs[k][1]; });
-    return { kind: 'texture', srgb: linearToSrgb8(tex.sample(u, v)), uv: [u, v] };
-  }
-  const c = [0, 0, 0];
-  vi.forEach((k, j) => { for (let ch = 0; ch < 3; ch++) c[ch] += hit.bary[j] * dome.colors[k][ch]; });
-  return { kind: 'vertex', srgb: linearToSrgb8(c) };
+  // A ray through a shared edge or vertex hits several triangles; the rasterizer gives the
+  // pixel to one of them by its tie rule. Colours are continuous across triangles, texture
+  // coordinates are not at the apex (one apex vertex per segment, each with its own u), so
+  // every candidate is an acceptable expectation.
+  const hits = rayHits(dome.positions, dome.indices, dir);
+  if (!hits.length) return { kind: 'background' };
+  const cands = hits.map((hit) => {
+    const vi = [0, 1, 2].map((j) => dome.indices[hit.tri * 3 + j]);
+    if (tex) {
+      let u = 0, v = 0;
+      vi.forEach((k, j) => { u += hit.bary[j] * dome.uvs[k][0]; v += hit.bary[j] * dome.uvs[k][1]; });
+      return { srgb: linearToSrgb8(tex.sample(u, v)), uv: [u, v] };
+    }
+    const c = [0, 0, 0];
+    vi.forEach((k, j) => { for (let ch = 0; ch < 3; ch++) c[ch] += hit.bary[j] * dome.colors[k][ch]; });
+    return { srgb: linearToSrgb8(c) };
+  });
+  return { kind: tex ? 'texture' : 'vertex', ...cands[0], cands };
 }
 
 // ---------- run ----------
@@ -224,7 +232,13 @@ try {
         }
         const isCentre = si === 0;
         const tol = isCentre && view.name === 'zenith' ? TOL_ZENITH : exp.kind === 'texture' ? TOL_TEXTURE : TOL_VERTEX;
-        const d = Math.max(...got.map((v, k) => Math.abs(v - exp.srgb[k])));
+        let best = exp.cands[0];
+        let d = Infinity;
+        for (const c of exp.cands) {
+          const dc = Math.max(...got.map((v, k) => Math.abs(v - c.srgb[k])));
+          if (dc < d) { d = dc; best = c; }
+        }
+        exp.srgb = best.srgb; exp.uv = best.uv;
         worst = Math.max(worst, d); n++;
         if (d > tol) fileErrs.push(`${view.name} px(${s.px},${s.py}) dir ${s.dir.map((x) => x.toFixed(3))}${exp.uv ? ` uv ${exp.uv.map((x) => x.toFixed(4))}` : ''}: got ${got}, expected ${exp.srgb} (±${tol})`);
         if (isCentre) notes.push(`${view.name} centre ${got} vs ${exp.srgb}`);

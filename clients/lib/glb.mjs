@@ -138,7 +138,17 @@ export function linearToSrgb8(rgb) {
  * Möller–Trumbore, in float64.
  */
 export function rayHit(positions, indices, dir) {
-  let best = null;
+  const all = rayHits(positions, indices, dir);
+  return all.length ? all[0] : null;
+}
+
+/**
+ * Every triangle the ray from the origin along `dir` hits at (nearly) the nearest distance,
+ * nearest first: more than one when the ray passes through a shared edge or vertex (the
+ * dome's apex is shared by a whole fan), where a rasterizer picks one by its tie rule.
+ */
+export function rayHits(positions, indices, dir) {
+  const hits = [];
   for (let k = 0; k + 2 < indices.length; k += 3) {
     const a = positions[indices[k]], b = positions[indices[k + 1]], c = positions[indices[k + 2]];
     const e1 = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
@@ -155,9 +165,10 @@ export function rayHit(positions, indices, dir) {
     if (v < -1e-9 || u + v > 1 + 1e-9) continue;
     const t = dot(e2, q) * inv;
     if (t <= 0) continue;
-    if (!best || t < best.t) best = { t, tri: k / 3, bary: [1 - u - v, u, v] };
+    hits.push({ t, tri: k / 3, bary: [1 - u - v, u, v] });
   }
-  return best;
+  hits.sort((a, b) => a.t - b.t);
+  return hits.filter((h) => h.t <= hits[0].t * (1 + 1e-6));
 }
 
 /** Linear COLOR_0 interpolated at the point where direction `dir` hits the dome, or null. */
