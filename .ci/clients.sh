@@ -173,7 +173,7 @@ do_run() {
   banner "OpenSceneGraph (osgconv, osgviewer under Xvfb)"
   t0=$(now)
   local shot_args=()
-  if command -v xvfb-run >/dev/null && command -v xwd >/dev/null; then shot_args=(--screenshot "$OUT/osg"); fi
+  if command -v xvfb-run >/dev/null && command -v xwd >/dev/null; then shot_args=(--screenshot "$OUT/osg" --screenshot-limit 6); fi
   if [ $has_osgt = 1 ]; then
     bash "$CLIENTS/osg_check.sh" --expect "$osgt_count" --self-test "${shot_args[@]}" "$OUT"/osgt/*.osgt; rc=$?
     record osg "$([ $rc = 0 ] && echo PASS || echo FAIL) ($osgt_count .osgt from domegen --osgt)" "$(secs "$t0")"

@@ -111,6 +111,7 @@ fn bench_dome(c: &mut Criterion) {
             texture: None,
             colour_encoding: Default::default(),
             tonemap: Tonemap::Seed,
+            exposure_ev: 0.0,
             precision: Default::default(),
         };
         let mesh = DomeMesh::new(settings.dome);

@@ -56,10 +56,12 @@ const MAX_EDGE_DEG = 40;
 const TOL_ZENITH = 3, TOL_VERTEX = 3, TOL_TEXTURE = 6, HORIZON_SKIP_DEG = 0.5;
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic',
-  // Chromium ≥ 137 no longer falls back to SwiftShader for WebGL by itself when the GPU is
-  // disabled; this flag opts in to the software (SwiftShader) WebGL we want in CI.
+  // Software WebGL (SwiftShader through ANGLE): Debian's Chromium 156 still falls back to it
+  // by itself under --disable-gpu (checked: same pixels without these two flags), but
+  // upstream has announced the end of that automatic fallback; these keep it explicit.
   '--enable-unsafe-swiftshader',
-  `--use-angle=${process.env.DOMEGEN_ANGLE || 'swiftshader'}`, '--force-color-profile=srgb'];
+  `--use-angle=${process.env.DOMEGEN_ANGLE || 'swiftshader'}`, '--force-color-profile=srgb',
+  ...(process.env.DOMEGEN_CHROMIUM_EXTRA_ARGS || '').split(' ').filter(Boolean)]; // diagnostics
 
 // ---------- static server (127.0.0.1, ephemeral port) ----------
 const ROOTS = {
@@ -177,10 +179,12 @@ try {
     const az = ((extras.sun_azimuth_deg ?? 180) * Math.PI) / 180;
     const textured = !!(dome.material && dome.material.pbrMetallicRoughness && dome.material.pbrMetallicRoughness.baseColorTexture);
     const tex = textured ? textureSampler(file, dome) : null;
-    // SwiftShader (the only WebGL without a GPU) mis-interpolates vertex attributes on very
-    // large triangles that cross the camera plane (seen with --segments 3..6 --rings 1..2:
-    // colours outside the range of the triangle's own vertex colours). Such coarse domes are
-    // not pixel-checked; say so loudly instead of passing or failing on a rasterizer bug.
+    // SwiftShader (the only WebGL without a GPU) mis-interpolates vertex attributes of huge
+    // triangles with vertices on (or near) the camera plane: seen with --segments 3..6
+    // --rings 1..2 (colours outside the range of the triangle's own vertex colours, or one
+    // vertex's colour over the whole triangle); dev/swiftshader_repro.mjs reproduces it with
+    // raw WebGL, without three.js. Such coarse domes are not pixel-checked; say so loudly
+    // instead of passing or failing on a rasterizer bug. Every other check covers them.
     let maxEdgeDeg = 0;
     for (let k = 0; k < dome.indices.length; k += 3) for (let j = 0; j < 3; j++) {
       const p = dome.positions[dome.indices[k + j]], q = dome.positions[dome.indices[k + (j + 1) % 3]];

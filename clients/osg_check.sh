@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # OpenSceneGraph check: Debian's OSG 3.6 tools read domegen's .osgt files.
 #
-#   clients/osg_check.sh [--expect N] [--screenshot DIR] [--self-test] FILE.osgt...
+#   clients/osg_check.sh [--expect N] [--screenshot DIR [--screenshot-limit K]] [--self-test] FILE.osgt...
 #
 # Per file (in a scratch folder):
 #   osgconv IN.osgt x.osgb     (OSG's binary format)  and  osgconv x.osgb rt.osgt (read back)
@@ -15,17 +15,19 @@
 # --screenshot DIR: osgviewer renders each file under Xvfb from the dome centre looking at
 #   the zenith (an AnimationPath camera), `xwd` grabs the screen, and the centre pixel must be
 #   the zenith vertex's *linear* colour x 255 (+-3): OSG shows the linear values without sRGB
-#   encoding (see src/osgt.rs). Saved as DIR/osgviewer-<name>.png.
+#   encoding (see src/osgt.rs). Saved as DIR/osgviewer-<name>.png. --screenshot-limit K: only
+#   for the first K files.
 # --self-test: corrupted copies of the first file (a wrong vertex count, a misspelt
 #   GL_LIGHTING, an index out of range) must FAIL the same check.
 # --expect N: fail unless exactly N files were given.
 set -uo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
-expect="" shots="" selftest=0 files=()
+expect="" shots="" shot_limit=1000000 shots_taken=0 selftest=0 files=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --expect) expect="$2"; shift 2 ;;
     --screenshot) shots="$2"; shift 2 ;;
+    --screenshot-limit) shot_limit="$2"; shift 2 ;;
     --self-test) selftest=1; shift ;;
     -*) echo "osg_check.sh: unknown flag $1" >&2; exit 2 ;;
     *) files+=("$1"); shift ;;
@@ -60,7 +62,7 @@ check_one() {
     if [ $rc -eq 0 ]; then echo "ok   $f $res"; else echo "FAIL $f $res"; fi
   fi
   [ $rc -eq 0 ] || return 1
-  if [ -n "$shots" ]; then screenshot "$f" "$res" || return 1; fi
+  if [ -n "$shots" ] && [ "$shots_taken" -lt "$shot_limit" ]; then shots_taken=$((shots_taken + 1)); screenshot "$f" "$res" || return 1; fi
   return 0
 }
 
@@ -78,9 +80,19 @@ screenshot() {
     q="1 0 0 0"                     # 180 deg about X: -Z -> +Z
   fi
   printf '0 0 0 0 %s\n1000 0 0 0 %s\n' "$q" "$q" > "$scratch/$name.path"
+  # Grab the screen every 0.5 s until the centre pixel is the same twice and neither black
+  # (window not mapped yet) nor OSG's clear colour (51 51 102: nothing drawn yet); 15 s max.
   timeout 90 xvfb-run -a -s "-screen 0 257x257x24" bash -c '
     osgviewer -p "$1" --window 0 0 257 257 "$2" >"$3.log" 2>&1 & pid=$!
-    sleep 6; xwd -root -silent > "$3.xwd"; kill $pid 2>/dev/null; wait $pid 2>/dev/null; true' _ "$scratch/$name.path" "$f" "$scratch/$name"
+    prev=""
+    for i in $(seq 30); do
+      sleep 0.5
+      xwd -root -silent > "$3.xwd" || continue
+      px="$(node "$4" "$3.xwd" "$3.tmp.png" 128,128 | cut -d" " -f2-)"
+      if [ -n "$prev" ] && [ "$px" = "$prev" ] && [ "$px" != "0 0 0" ] && [ "$px" != "51 51 102" ]; then break; fi
+      prev="$px"
+    done
+    kill $pid 2>/dev/null; wait $pid 2>/dev/null; true' _ "$scratch/$name.path" "$f" "$scratch/$name" "$HERE/lib/xwd_to_png.mjs"
   if [ ! -s "$scratch/$name.xwd" ]; then echo "FAIL $f: no screenshot from osgviewer under Xvfb"; return 1; fi
   got="$(node "$HERE/lib/xwd_to_png.mjs" "$scratch/$name.xwd" "$shots/osgviewer-$name.png" 128,128 | cut -d' ' -f2-)"
   exp="$(echo "$res" | node -e 'const r=JSON.parse(require("fs").readFileSync(0)); process.stdout.write(r.zenith_linear.map(c=>Math.round(c*255)).join(" "))')"

@@ -17,6 +17,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         texture: None,
         colour_encoding: ColourEncoding::Float,
         tonemap: Tonemap::Seed,
+        exposure_ev: 0.0,
         precision: Default::default(),
     };
     let preview = PreviewRequest {

@@ -5,7 +5,7 @@
 //! [`Preetham1999`] Yxy (kcd/m²) → [`Tonemap`] → XYZ → linear sRGB clamped to [0, 1].
 
 use crate::colour::{
-    linear_to_srgb, linear_to_srgb8, srgb_to_linear, unorm, yxy_to_display_linear_srgb, Tonemap,
+    linear_to_srgb, linear_to_srgb8, srgb_to_linear, unorm, yxy_to_display_linear_srgb, Display,
 };
 use crate::dome::DomeMesh;
 use crate::error::{Parameter, ParameterError};
@@ -78,8 +78,12 @@ impl Precision {
 }
 
 /// Sky colour for a unit view direction: the display pipeline's linear sRGB in [0, 1].
-pub fn display_linear_rgb(sky: &Preetham1999, tonemap: Tonemap, view: [f64; 3]) -> [f64; 3] {
-    yxy_to_display_linear_srgb(sky.yxy(view), tonemap)
+pub fn display_linear_rgb(
+    sky: &Preetham1999,
+    display: impl Into<Display>,
+    view: [f64; 3],
+) -> [f64; 3] {
+    yxy_to_display_linear_srgb(sky.yxy(view), display)
 }
 
 /// Bakes linear `COLOR_0` values for every vertex of `mesh`, row by row (the Perez
@@ -87,13 +91,14 @@ pub fn display_linear_rgb(sky: &Preetham1999, tonemap: Tonemap, view: [f64; 3]) 
 pub fn bake_vertex_colours(
     sky: &Preetham1999,
     mesh: &DomeMesh,
-    tonemap: Tonemap,
+    display: impl Into<Display>,
     precision: Precision,
 ) -> Vec<[f32; 3]> {
+    let display = display.into();
     let mut colours = vec![[0.0f32; 3]; mesh.vertex_count()];
     match precision {
         Precision::F32 => {
-            let kernel = SkyKernelF32::new(sky, tonemap);
+            let kernel = SkyKernelF32::new(sky, display);
             let table = kernel.azimuth_table(mesh.ring_azimuths.iter().copied());
             for row in &mesh.rows {
                 let range = row.first as usize..(row.first + row.len) as usize;
@@ -112,7 +117,7 @@ pub fn bake_vertex_colours(
                     .zip(&mesh.directions[range])
                 {
                     let rgb =
-                        yxy_to_display_linear_srgb(sky_row.yxy(angle_between(*d, sun)), tonemap);
+                        yxy_to_display_linear_srgb(sky_row.yxy(angle_between(*d, sun)), display);
                     *c = rgb.map(|v| v as f32);
                 }
             }
@@ -174,15 +179,16 @@ pub fn texel_angles(spec: TextureSpec, column: u32, row: u32) -> SkyAngles {
 pub fn bake_texture(
     sky: &Preetham1999,
     spec: TextureSpec,
-    tonemap: Tonemap,
+    display: impl Into<Display>,
     precision: Precision,
 ) -> RgbImage {
+    let display = display.into();
     let (w, h) = (spec.width as usize, spec.height as usize);
     let mut pixels = vec![0u8; 3 * w * h];
     let encoder = Srgb8Encoder::new();
     match precision {
         Precision::F32 => {
-            let kernel = SkyKernelF32::new(sky, tonemap);
+            let kernel = SkyKernelF32::new(sky, display);
             let table =
                 kernel.azimuth_table((0..spec.width).map(|c| texel_angles(spec, c, 0).azimuth));
             let mut line_rgb = vec![[0.0f32; 3]; w];
@@ -207,7 +213,7 @@ pub fn bake_texture(
                 for (texel, &(sin_p, cos_p)) in line.chunks_exact_mut(3).zip(&azimuths) {
                     let d = [sin_t * sin_p, cos_t, -sin_t * cos_p];
                     let rgb =
-                        yxy_to_display_linear_srgb(sky_row.yxy(angle_between(d, sun)), tonemap);
+                        yxy_to_display_linear_srgb(sky_row.yxy(angle_between(d, sun)), display);
                     for k in 0..3 {
                         texel[k] = linear_to_srgb8(rgb[k]);
                     }
@@ -216,6 +222,73 @@ pub fn bake_texture(
         }
     }
     RgbImage::from_raw(spec.width, spec.height, pixels).expect("buffer has w·h·3 bytes")
+}
+
+/// Evaluates the sky at every texel centre (same mapping as [`bake_texture`]) and
+/// returns the linear RGB values row by row, unclamped above for HDR displays.
+pub fn bake_texture_linear(
+    sky: &Preetham1999,
+    spec: TextureSpec,
+    display: impl Into<Display>,
+    precision: Precision,
+) -> Vec<[f32; 3]> {
+    let display = display.into();
+    let (w, h) = (spec.width as usize, spec.height as usize);
+    let mut texels = vec![[0.0f32; 3]; w * h];
+    match precision {
+        Precision::F32 => {
+            let kernel = SkyKernelF32::new(sky, display);
+            let table =
+                kernel.azimuth_table((0..spec.width).map(|c| texel_angles(spec, c, 0).azimuth));
+            for (row, line) in texels.chunks_exact_mut(w).enumerate() {
+                let constants = kernel.row(texel_angles(spec, 0, row as u32).zenith);
+                kernel.eval_row(&constants, &table, line);
+            }
+        }
+        Precision::F64 => {
+            for (row, line) in texels.chunks_exact_mut(w).enumerate() {
+                for (col, t) in line.iter_mut().enumerate() {
+                    let d = texel_angles(spec, col as u32, row as u32).direction();
+                    *t = display_linear_rgb(sky, display, d).map(|v| v as f32);
+                }
+            }
+        }
+    }
+    texels
+}
+
+/// An HDR sky texture for glTF: linear radiance normalised by its largest channel
+/// value `strength`, sRGB-encoded to 8 bits. A client that shows the texture as
+/// emission times `strength` (`KHR_materials_emissive_strength`) reproduces linear
+/// sRGB whose luminance is `2^EV ·` the sky luminance in kcd/m².
+#[derive(Debug, Clone)]
+pub struct HdrTexture {
+    /// The normalised sRGB texture.
+    pub image: RgbImage,
+    /// The largest linear channel value over all texels (kcd/m² scale), ≥ 1e-6.
+    pub strength: f32,
+}
+
+/// Bakes an [`HdrTexture`] (the display should be [`crate::colour::Tonemap::None`]).
+pub fn bake_hdr_texture(
+    sky: &Preetham1999,
+    spec: TextureSpec,
+    display: impl Into<Display>,
+    precision: Precision,
+) -> HdrTexture {
+    let texels = bake_texture_linear(sky, spec, display, precision);
+    let strength = texels.iter().flatten().copied().fold(1e-6f32, f32::max);
+    let encoder = Srgb8Encoder::new();
+    let inv = 1.0 / strength;
+    let pixels: Vec<u8> = texels
+        .iter()
+        .flatten()
+        .map(|&v| encoder.encode(v * inv))
+        .collect();
+    HdrTexture {
+        image: RgbImage::from_raw(spec.width, spec.height, pixels).expect("w·h·3 bytes"),
+        strength,
+    }
 }
 
 /// Exact linear → 8-bit sRGB encoding by table: the same code values as

@@ -5,8 +5,11 @@ use clap::Parser;
 use domegen::bake::{ColourEncoding, Precision, TextureSpec};
 use domegen::colour::Tonemap;
 use domegen::dome::DomeSpec;
-use domegen::generate::{self, DomeSettings, PreviewRequest};
+use domegen::environment::{EnvironmentFormat, EnvironmentSpec};
+use domegen::generate::{self, DomeSettings, EnvironmentRequest, Extras, PreviewRequest};
 use domegen::sky::{self, Preetham1999};
+use domegen::solar::{Observer, UtcDateTime};
+use domegen::timelapse;
 use domegen::{Error, Parameter, ParameterError};
 use std::path::PathBuf;
 
@@ -27,22 +30,19 @@ before it is renamed into place; a failed run leaves no file.
 Exit codes: 0 written, 2 bad input (nothing written), 1 failure while writing.";
 
 /// Bakes a Preetham 1999 daylight sky into a hemisphere sky-dome glTF binary (.glb).
+///
+/// `domegen [OPTIONS] [OUT.glb]` writes one dome; `domegen timelapse ...` writes a
+/// sequence of domes over a day for a place.
 #[derive(Debug, Parser)]
-#[command(name = "domegen", version, after_help = AFTER_HELP)]
+#[command(name = "domegen", version, after_help = AFTER_HELP, args_conflicts_with_subcommands = true)]
 pub struct RawArgs {
+    /// Write a time-lapse sequence instead of one dome.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+
     /// Output .glb file (its folder must exist).
     #[arg(default_value = "out/sky.glb", value_name = "OUT.glb")]
     pub output: PathBuf,
-
-    /// Vertices around each ring, 3 to 65536. More segments resolve the sun's glow
-    /// and the horizon band better; see the README's accuracy table.
-    #[arg(long, default_value_t = 64, value_name = "M")]
-    pub segments: u32,
-
-    /// Bands from the zenith to the horizon, 1 to 16384 [default: round(M/4), min 1,
-    /// which makes the cells at the horizon about square].
-    #[arg(long, value_name = "N")]
-    pub rings: Option<u32>,
 
     /// Sun position in degrees: zenith angle THETA (0 = overhead, 90 = on the horizon)
     /// and compass azimuth PHI (0 = north, 90 = east, -360 to 360).
@@ -53,6 +53,58 @@ pub struct RawArgs {
         allow_hyphen_values = true
     )]
     pub sun: String,
+
+    /// Also write an all-sky chart PNG of what the file shows: zenith at the centre,
+    /// horizon on the rim, north at the top, east on the left (as seen looking up).
+    #[arg(long, value_name = "FILE.png")]
+    pub preview: Option<PathBuf>,
+
+    /// Side of the preview image in pixels, 16 to 8192.
+    #[arg(long = "preview-size", default_value_t = 512, value_name = "PIXELS")]
+    pub preview_size: u32,
+
+    /// Also write an equirectangular HDR environment map of the whole sky (.hdr or
+    /// .exr): linear sRGB with luminance in kcd/m² (x 2^EV), no tone map; north at
+    /// u = 1/4, east at the centre; lower half a ground of --ground-albedo.
+    #[arg(long, value_name = "FILE.hdr|FILE.exr")]
+    pub env: Option<PathBuf>,
+
+    /// Width of the environment map in pixels (height = width/2), even, 16 to 16384.
+    #[arg(long = "env-width", default_value_t = 2048, value_name = "PIXELS")]
+    pub env_width: u32,
+
+    /// Albedo of the environment map's ground, 0 to 1 (0 = black); lit by the sky's
+    /// own irradiance.
+    #[arg(
+        long = "ground-albedo",
+        default_value_t = 0.0,
+        value_name = "RHO",
+        allow_hyphen_values = true
+    )]
+    pub ground_albedo: f64,
+
+    /// Also write the dome as an OpenSceneGraph .osgt scene (OSG 3.6 has no glTF
+    /// reader): +Z up (north = +Y, east = +X), sRGB-encoded vertex colours, lighting
+    /// off. Needs vertex colours (no --texture).
+    #[arg(long, value_name = "FILE.osgt")]
+    pub osgt: Option<PathBuf>,
+
+    #[command(flatten)]
+    pub dome: DomeFlags,
+}
+
+/// The dome's shape, encodings and display: shared by one dome and time-lapse frames.
+#[derive(Debug, clap::Args)]
+pub struct DomeFlags {
+    /// Vertices around each ring, 3 to 65536. More segments resolve the sun's glow
+    /// and the horizon band better; see the README's accuracy table.
+    #[arg(long, default_value_t = 64, value_name = "M")]
+    pub segments: u32,
+
+    /// Bands from the zenith to the horizon, 1 to 16384 [default: round(M/4), min 1,
+    /// which makes the cells at the horizon about square].
+    #[arg(long, value_name = "N")]
+    pub rings: Option<u32>,
 
     /// Atmospheric turbidity T, 1.7 to 10 (2 = very clear, 3 = clear, 6 = light haze,
     /// 10 = hazy).
@@ -85,28 +137,145 @@ pub struct RawArgs {
     #[arg(long = "color-format", default_value = "float", value_name = "FORMAT", value_parser = ["float", "unorm16", "unorm8"])]
     pub color_format: String,
 
+    /// Tone map applied to luminance L = 2^EV · Y / 25 kcd/m²: seed (1 − e^−L, the
+    /// default), reinhard (L/(1+L), Reinhard et al. 2002), aces (Narkowicz 2015 fit), or
+    /// none: linear HDR radiance, Y in kcd/m², which needs --texture (it becomes an
+    /// emissive texture with KHR_materials_emissive_strength; COLOR_0 must stay in [0, 1]).
+    #[arg(long, default_value = "seed", value_name = "CURVE", value_parser = ["seed", "reinhard", "aces", "none"])]
+    pub tonemap: String,
+
+    /// Exposure correction in EV (stops), -20 to 20: luminance is multiplied by 2^EV
+    /// before the tone map (+1 doubles it).
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        value_name = "EV",
+        allow_hyphen_values = true
+    )]
+    pub exposure: f64,
+
     /// Arithmetic of the sky evaluation: f32 (the vectorised kernel, within 2e-6 of f64
     /// in linear RGB) or f64 (the reference path, about 8x slower).
     #[arg(long, default_value = "f32", value_name = "PRECISION", value_parser = ["f32", "f64"])]
     pub precision: String,
-
-    /// Also write an all-sky chart PNG of what the file shows: zenith at the centre,
-    /// horizon on the rim, north at the top, east on the left (as seen looking up).
-    #[arg(long, value_name = "FILE.png")]
-    pub preview: Option<PathBuf>,
-
-    /// Side of the preview image in pixels, 16 to 8192.
-    #[arg(long = "preview-size", default_value_t = 512, value_name = "PIXELS")]
-    pub preview_size: u32,
 }
 
-/// Validated arguments.
+/// Subcommands.
+#[derive(Debug, clap::Subcommand)]
+pub enum Command {
+    /// One dome per time step over a day at a place, plus manifest.json.
+    ///
+    /// Sun position: NREL SPA (Reda & Andreas 2004), topocentric, with refraction for a
+    /// standard atmosphere at --elevation; the apparent zenith angle is the Preetham θs.
+    /// Frames whose sun is below the horizon are outside the model: they are not
+    /// written, and the manifest lists them with status below_horizon.
+    #[command(after_help = TIMELAPSE_HELP)]
+    Timelapse(TimelapseFlags),
+}
+
+const TIMELAPSE_HELP: &str = "\
+Example: a day at NREL in Golden, Colorado, every 10 minutes:
+  domegen timelapse --lat 39.742476 --lon -105.1786 --elevation 1830 --date 2003-10-17 \\
+    --utc-offset -07:00 --start 06:00 --end 20:00 --step 10m --out-dir out/golden
+
+Frames are out-dir/frame-NNNN.glb (zero-padded, sortable) and out-dir/manifest.json (per
+frame: file, UTC and local time, sun zenith and azimuth in degrees, status). Each frame
+is written to a temporary file, verified and renamed; --resume keeps valid frames;
+--shard K/N renders frames K, K+N, ... so machines can split a sequence; a final
+--resume run over the merged folder writes the complete manifest.";
+
+/// Flags of `domegen timelapse`.
+#[derive(Debug, clap::Args)]
+pub struct TimelapseFlags {
+    /// Latitude in degrees, north positive, -90 to 90.
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub lat: f64,
+
+    /// Longitude in degrees, east positive, -180 to 180.
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub lon: f64,
+
+    /// Elevation above sea level in metres (sets the standard-atmosphere pressure and
+    /// temperature for refraction).
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        value_name = "METRES",
+        allow_hyphen_values = true
+    )]
+    pub elevation: f64,
+
+    /// Local date, YYYY-MM-DD (years 1583 to 6000).
+    #[arg(long, value_name = "YYYY-MM-DD")]
+    pub date: String,
+
+    /// Local time zone as an offset from UTC: +HH:MM, -HH:MM, or Z (required; no
+    /// daylight-saving rules are applied: give the offset in force that day).
+    #[arg(long = "utc-offset", value_name = "±HH:MM", allow_hyphen_values = true)]
+    pub utc_offset: String,
+
+    /// First frame, local time HH:MM[:SS].
+    #[arg(long, default_value = "00:00", value_name = "HH:MM")]
+    pub start: String,
+
+    /// Last frame (inclusive), local time HH:MM[:SS]; earlier than --start runs past
+    /// midnight.
+    #[arg(long, default_value = "23:59", value_name = "HH:MM")]
+    pub end: String,
+
+    /// Time step: seconds, or a number with s, m or h (e.g. 90s, 10m, 1h), 1 s to 24 h.
+    #[arg(long, default_value = "10m", value_name = "STEP")]
+    pub step: String,
+
+    /// Output folder (created if its parent exists).
+    #[arg(long = "out-dir", default_value = "out/timelapse", value_name = "DIR")]
+    pub out_dir: PathBuf,
+
+    /// Keep frames already present and valid (same inputs) instead of rendering them.
+    #[arg(long)]
+    pub resume: bool,
+
+    /// Render only shard K of N (frames K, K+N, K+2N, ...), 0 <= K < N.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+
+    /// Worker threads (0 = all cores).
+    #[arg(long, default_value_t = 0, value_name = "N")]
+    pub jobs: usize,
+
+    /// Never draw the progress bar (it is drawn only when stderr is a terminal anyway).
+    #[arg(long = "no-progress")]
+    pub no_progress: bool,
+
+    #[command(flatten)]
+    pub dome: DomeFlags,
+}
+
+/// Validated arguments of one dome.
 #[derive(Debug)]
 pub struct Args {
     pub sky: Preetham1999,
     pub settings: DomeSettings,
     pub output: PathBuf,
-    pub preview: Option<PreviewRequest>,
+    pub outputs: Extras,
+}
+
+/// Validated arguments of a time-lapse sequence.
+#[derive(Debug)]
+pub struct TimelapseArgs {
+    pub sequence: timelapse::Sequence,
+    pub turbidity: f64,
+    pub settings: DomeSettings,
+    pub options: timelapse::RunOptions,
+}
+
+/// What to run.
+#[derive(Debug)]
+pub enum Job {
+    /// One dome.
+    Single(Box<Args>),
+    /// A sequence.
+    Timelapse(Box<TimelapseArgs>),
 }
 
 /// Why parsing stopped.
@@ -130,6 +299,19 @@ fn flag(p: Parameter) -> &'static str {
         Parameter::TextureWidth => "--texture (width)",
         Parameter::TextureHeight => "--texture (height)",
         Parameter::PreviewSize => "--preview-size",
+        Parameter::Tonemap => "--tonemap",
+        Parameter::Exposure => "--exposure",
+        Parameter::EnvironmentWidth => "--env-width",
+        Parameter::GroundAlbedo => "--ground-albedo",
+        Parameter::Latitude => "--lat",
+        Parameter::Longitude => "--lon",
+        Parameter::Elevation => "--elevation",
+        Parameter::Date => "--date",
+        Parameter::StartTime => "--start",
+        Parameter::EndTime => "--end",
+        Parameter::Step => "--step",
+        Parameter::UtcOffset => "--utc-offset",
+        Parameter::Shard => "--shard",
     }
 }
 
@@ -179,10 +361,8 @@ fn parse_texture(s: &str) -> Result<(u32, u32), String> {
     }
 }
 
-fn validate(raw: RawArgs) -> Result<Args, String> {
-    let (theta, phi) = parse_sun(&raw.sun)?;
-    let sky = Preetham1999::new(raw.turbidity, sky::sun_from_degrees(theta, phi))
-        .map_err(|e| usage(&e))?;
+/// The dome settings shared by one dome and a sequence, and the turbidity.
+fn dome_settings(raw: &DomeFlags) -> Result<(f64, DomeSettings), String> {
     let texture = raw
         .texture
         .as_deref()
@@ -203,6 +383,36 @@ fn validate(raw: RawArgs) -> Result<Args, String> {
             ))
         }
     };
+    let tonemap = Tonemap::from_name(&raw.tonemap).ok_or_else(|| {
+        format!(
+            "--tonemap '{}' is not one of seed, reinhard, aces, none",
+            raw.tonemap
+        )
+    })?;
+    let settings = DomeSettings {
+        dome,
+        texture,
+        colour_encoding,
+        tonemap,
+        exposure_ev: raw.exposure,
+        precision: if raw.precision == "f64" {
+            Precision::F64
+        } else {
+            Precision::F32
+        },
+    };
+    settings.check().map_err(|e| usage(&e))?;
+    Ok((raw.turbidity, settings))
+}
+
+fn validate(raw: RawArgs) -> Result<Job, String> {
+    if let Some(Command::Timelapse(t)) = raw.command {
+        return validate_timelapse(t).map(|a| Job::Timelapse(Box::new(a)));
+    }
+    let (theta, phi) = parse_sun(&raw.sun)?;
+    let (turbidity, settings) = dome_settings(&raw.dome)?;
+    let sky =
+        Preetham1999::new(turbidity, sky::sun_from_degrees(theta, phi)).map_err(|e| usage(&e))?;
     let preview = raw.preview.map(|path| PreviewRequest {
         path,
         side: raw.preview_size,
@@ -221,47 +431,160 @@ fn validate(raw: RawArgs) -> Result<Args, String> {
             return Err("--preview must not be the same file as the .glb output".into());
         }
     }
-    Ok(Args {
+    let environment = match raw.env {
+        Some(path) => {
+            let format = EnvironmentFormat::from_path(&path)
+                .ok_or_else(|| format!("--env '{}' must end in .hdr or .exr", path.display()))?;
+            let spec = EnvironmentSpec::new(raw.env_width, raw.ground_albedo, raw.dome.exposure)
+                .map_err(|e| usage(&e))?;
+            Some(EnvironmentRequest { path, format, spec })
+        }
+        None => None,
+    };
+    Ok(Job::Single(Box::new(Args {
         sky,
-        settings: DomeSettings {
-            dome,
-            texture,
-            colour_encoding,
-            tonemap: Tonemap::Seed,
-            precision: if raw.precision == "f64" {
-                Precision::F64
-            } else {
-                Precision::F32
-            },
-        },
+        settings,
         output: raw.output,
-        preview,
+        outputs: Extras {
+            preview,
+            environment,
+            osgt: raw.osgt,
+        },
+    })))
+}
+
+/// `90s`, `10m`, `1h` or plain seconds.
+fn parse_step(s: &str) -> Result<f64, String> {
+    let bad = || {
+        format!("--step '{s}' is not a time step: seconds, or a number with s, m or h (e.g. 90s, 10m, 1h)")
+    };
+    let t = s.trim();
+    let (num, unit) = match t.char_indices().last() {
+        Some((i, 's')) => (&t[..i], 1.0),
+        Some((i, 'm')) => (&t[..i], 60.0),
+        Some((i, 'h')) => (&t[..i], 3600.0),
+        _ => (t, 1.0),
+    };
+    let v: f64 = num.trim().parse().map_err(|_| bad())?;
+    Ok(v * unit)
+}
+
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let bad =
+        || format!("--shard '{s}' is not K/N: two whole numbers with 0 <= K < N, e.g. --shard 0/4");
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    Ok((
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    ))
+}
+
+fn validate_timelapse(t: TimelapseFlags) -> Result<TimelapseArgs, String> {
+    let (turbidity, settings) = dome_settings(&t.dome)?;
+    Preetham1999::new(turbidity, sky::sun_from_degrees(45.0, 0.0)).map_err(|e| usage(&e))?;
+    let observer = Observer::with_standard_atmosphere(t.lat, t.lon, t.elevation).map_err(|e| {
+        let (flag, range) = if !(-90.0..=90.0).contains(&t.lat) {
+            ("--lat", "-90 to 90 degrees north")
+        } else if !(-180.0..=180.0).contains(&t.lon) {
+            ("--lon", "-180 to 180 degrees east")
+        } else {
+            (
+                "--elevation",
+                "the observer's height above sea level in metres",
+            )
+        };
+        format!("{flag}: {e} (allowed: {range})")
+    })?;
+    let offset = UtcDateTime::parse_utc_offset(&t.utc_offset).map_err(|e| {
+        format!(
+            "--utc-offset '{}': {e} (allowed: Z or ±HH:MM from -18:00 to +18:00)",
+            t.utc_offset
+        )
+    })?;
+    let step = parse_step(&t.step)?;
+    let sequence = timelapse::Sequence::new(observer, &t.date, &t.start, &t.end, step, offset)
+        .map_err(|e| usage(&e))?;
+    let shard = match t.shard.as_deref() {
+        Some(s) => {
+            let (k, n) = parse_shard(s)?;
+            timelapse::Shard::new(k, n).map_err(|e| usage(&e))?
+        }
+        None => timelapse::Shard::default(),
+    };
+    let out_dir = t.out_dir;
+    if !out_dir.is_dir() {
+        let parent = domegen::output::parent_dir(&out_dir);
+        if out_dir.exists() || !parent.is_dir() {
+            return Err(format!(
+                "--out-dir {}: not a folder, and its parent {} does not exist to create it in",
+                out_dir.display(),
+                parent.display()
+            ));
+        }
+        std::fs::create_dir(&out_dir)
+            .map_err(|e| format!("--out-dir {}: cannot create it: {e}", out_dir.display()))?;
+    }
+    Ok(TimelapseArgs {
+        sequence,
+        turbidity,
+        settings,
+        options: timelapse::RunOptions {
+            out_dir,
+            resume: t.resume,
+            shard,
+            progress: !t.no_progress,
+            threads: t.jobs,
+        },
     })
 }
 
 /// Parses and validates the process's arguments.
-pub fn parse() -> Result<Args, Exit> {
+pub fn parse() -> Result<Job, Exit> {
     let raw = RawArgs::try_parse().map_err(Exit::Clap)?;
     validate(raw).map_err(Exit::Usage)
 }
 
 /// Runs the job; returns the one line to print.
-pub fn run(args: &Args) -> Result<String, Error> {
-    let r = generate::generate(
-        &args.sky,
-        &args.settings,
-        &args.output,
-        args.preview.as_ref(),
-    )?;
+pub fn run(job: &Job) -> Result<String, Error> {
+    match job {
+        Job::Single(args) => run_single(args),
+        Job::Timelapse(t) => run_timelapse(t),
+    }
+}
+
+fn run_timelapse(t: &TimelapseArgs) -> Result<String, Error> {
+    use timelapse::FrameStatus as S;
+    let r = timelapse::run(&t.sequence, t.turbidity, &t.settings, &t.options)?;
+    Ok(format!(
+        "wrote {} of {} frames to {} in {:.2} s ({} kept, {} below the horizon, {} left to other shards); manifest {}",
+        r.count(S::Written),
+        r.statuses.len(),
+        t.options.out_dir.display(),
+        r.elapsed.as_secs_f64(),
+        r.count(S::Present),
+        r.count(S::BelowHorizon),
+        r.count(S::Missing),
+        r.manifest.display()
+    ))
+}
+
+fn run_single(args: &Args) -> Result<String, Error> {
+    let r = generate::generate_with(&args.sky, &args.settings, &args.output, &args.outputs)?;
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
     let what = match r.texture {
         Some((w, h)) => format!("{w}x{h} texture, "),
         None => String::new(),
     };
-    let preview = match &args.preview {
+    let mut preview = match &args.outputs.preview {
         Some(p) => format!(", preview {}", p.path.display()),
         None => String::new(),
     };
+    if let Some(e) = &args.outputs.environment {
+        preview += &format!(", environment {}", e.path.display());
+    }
+    if let Some(p) = &args.outputs.osgt {
+        preview += &format!(", OSG scene {}", p.display());
+    }
     Ok(format!(
         "wrote {}: {} vertices, {} triangles, {what}{} bytes in {:.1} ms (tessellate {:.1}, evaluate {:.1}, encode {:.1}, verify {:.1} ms){preview}",
         r.path.display(),

@@ -61,43 +61,147 @@ pub fn clamp_unit(rgb: [f64; 3]) -> [f64; 3] {
     rgb.map(|c| if c > 0.0 { c.min(1.0) } else { 0.0 })
 }
 
-/// The display tone map applied to sky luminance before conversion to RGB.
+/// The tone map applied to sky luminance before conversion to RGB. Every curve acts
+/// on luminance only (chromaticity is kept) and takes `L = 2^EV · Y / 25 kcd/m²`
+/// (see [`Display`]), so a luminance of 25 kcd/m² — a bright clear zenith — is `L = 1`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Tonemap {
-    /// The seed article's curve `Y' = 1 − exp(−Y / 25)`, `Y` in kcd/m²
-    /// (the article misprints it as `1 − e^(−1/25)·Y`, which goes negative).
-    /// Chromaticity is kept; maps [0, ∞) onto [0, 1).
+    /// The seed article's curve `Y' = 1 − exp(−L)` (the article misprints it as
+    /// `1 − e^(−1/25)·Y`, which goes negative). Maps [0, ∞) onto [0, 1).
     #[default]
     Seed,
+    /// Reinhard et al. 2002 ("Photographic Tone Reproduction for Digital Images"),
+    /// the global operator of eq. 3: `Y' = L / (1 + L)`.
+    Reinhard,
+    /// The ACES filmic curve as fitted by Narkowicz 2015 ("ACES Filmic Tone Mapping
+    /// Curve"): `Y' = L(2.51L + 0.03) / (L(2.43L + 0.59) + 0.14)`, clamped to [0, 1].
+    AcesFilmic,
+    /// No curve: linear luminance `Y' = 2^EV · Y` in **kcd/m²**, unbounded above
+    /// (high dynamic range; cannot go into `COLOR_0`, which glTF keeps in [0, 1]).
+    None,
 }
 
 impl Tonemap {
-    /// The name recorded in file metadata (`extras.tonemap`).
+    /// The name used on the command line and recorded in metadata (`extras.tonemap`).
     pub fn name(self) -> &'static str {
         match self {
             Tonemap::Seed => "seed",
+            Tonemap::Reinhard => "reinhard",
+            Tonemap::AcesFilmic => "aces",
+            Tonemap::None => "none",
         }
     }
 
-    /// Maps a luminance in kcd/m² to display luminance in [0, 1].
+    /// Parses a name of [`Tonemap::name`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        [
+            Tonemap::Seed,
+            Tonemap::Reinhard,
+            Tonemap::AcesFilmic,
+            Tonemap::None,
+        ]
+        .into_iter()
+        .find(|t| t.name() == name)
+    }
+
+    /// Maps a luminance in kcd/m² to display luminance in [0, 1] (no exposure).
     pub fn apply(self, luminance_kcd: f64) -> f64 {
+        Display::from(self).map_luminance(luminance_kcd)
+    }
+
+    /// The curve on normalised luminance `L` (for [`Tonemap::None`], the identity).
+    pub fn curve(self, l: f64) -> f64 {
         match self {
-            Tonemap::Seed => -(-luminance_kcd / SEED_TONEMAP_SCALE_KCD).exp_m1(),
+            Tonemap::Seed => -(-l).exp_m1(),
+            Tonemap::Reinhard => l / (1.0 + l),
+            Tonemap::AcesFilmic => {
+                let v = l * (2.51 * l + 0.03) / (l * (2.43 * l + 0.59) + 0.14);
+                v.max(0.0).min(1.0)
+            }
+            Tonemap::None => l,
         }
     }
 }
 
-/// The luminance scale of the [`Tonemap::Seed`] curve, kcd/m².
+/// The luminance that the LDR tone maps normalise by, kcd/m² (`L = Y / 25`).
 pub const SEED_TONEMAP_SCALE_KCD: f64 = 25.0;
 
-/// The full display pipeline: tone map `Y`, convert to XYZ, then to linear sRGB
-/// clamped to [0, 1] — the values stored in glTF `COLOR_0`.
-pub fn yxy_to_display_linear_srgb(c: Yxy, tonemap: Tonemap) -> [f64; 3] {
+/// Most exposure correction accepted, in EV (stops) either way.
+pub const EXPOSURE_EV_LIMIT: f64 = 20.0;
+
+/// How sky luminance becomes a displayed (or, for HDR, emitted) value: an exposure
+/// scale `2^EV` applied to luminance, then a [`Tonemap`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Display {
+    /// The curve.
+    pub tonemap: Tonemap,
+    /// Exposure correction in EV (stops): luminance is multiplied by `2^EV` before the
+    /// curve, so +1 EV doubles the linear value going into it.
+    pub exposure_ev: f64,
+}
+
+impl Default for Display {
+    fn default() -> Self {
+        Tonemap::Seed.into()
+    }
+}
+
+impl From<Tonemap> for Display {
+    fn from(tonemap: Tonemap) -> Self {
+        Self {
+            tonemap,
+            exposure_ev: 0.0,
+        }
+    }
+}
+
+impl Display {
+    /// Whether the output is linear, unbounded radiance (no curve).
+    pub fn is_hdr(&self) -> bool {
+        self.tonemap == Tonemap::None
+    }
+
+    /// `2^EV`.
+    pub fn exposure_scale(&self) -> f64 {
+        self.exposure_ev.exp2()
+    }
+
+    /// The factor from luminance in kcd/m² to the curve's input `L`:
+    /// `2^EV / 25` for the LDR curves, `2^EV` for [`Tonemap::None`].
+    pub fn luminance_scale(&self) -> f64 {
+        if self.is_hdr() {
+            self.exposure_scale()
+        } else {
+            self.exposure_scale() / SEED_TONEMAP_SCALE_KCD
+        }
+    }
+
+    /// Display luminance: [0, 1] for the LDR curves, kcd/m² (scaled by `2^EV`) for HDR.
+    pub fn map_luminance(&self, luminance_kcd: f64) -> f64 {
+        self.tonemap.curve(luminance_kcd * self.luminance_scale())
+    }
+
+    /// The upper clamp of RGB channels: 1 for the LDR curves, none for HDR.
+    pub fn channel_max(&self) -> f64 {
+        if self.is_hdr() {
+            f64::INFINITY
+        } else {
+            1.0
+        }
+    }
+}
+
+/// The full display pipeline: map `Y` ([`Display`]), convert to XYZ, then to linear
+/// sRGB with each channel clamped to [0, 1] (LDR; the values stored in glTF `COLOR_0`)
+/// or to [0, ∞) (HDR).
+pub fn yxy_to_display_linear_srgb(c: Yxy, display: impl Into<Display>) -> [f64; 3] {
+    let display = display.into();
     let mapped = Yxy {
-        luminance: tonemap.apply(c.luminance),
+        luminance: display.map_luminance(c.luminance),
         ..c
     };
-    clamp_unit(xyz_to_linear_srgb(xyy_to_xyz(mapped)))
+    let max = display.channel_max();
+    xyz_to_linear_srgb(xyy_to_xyz(mapped)).map(|v| if v > 0.0 { v.min(max) } else { 0.0 })
 }
 
 /// The sRGB transfer function (IEC 61966-2-1), linear [0, 1] → encoded [0, 1]:
@@ -187,6 +291,47 @@ mod tests {
                 let want = if i == j { 1.0 } else { 0.0 };
                 assert!((p - want).abs() < 1e-3, "({i},{j}) = {p}");
             }
+        }
+    }
+
+    #[test]
+    fn exposure_doubles_the_curve_input_per_ev() {
+        for t in [
+            Tonemap::Seed,
+            Tonemap::Reinhard,
+            Tonemap::AcesFilmic,
+            Tonemap::None,
+        ] {
+            let d0 = Display {
+                tonemap: t,
+                exposure_ev: 0.0,
+            };
+            let d1 = Display {
+                tonemap: t,
+                exposure_ev: 1.0,
+            };
+            assert_eq!(d1.luminance_scale(), 2.0 * d0.luminance_scale());
+            assert_eq!(
+                d1.map_luminance(3.0),
+                t.curve(2.0 * 3.0 * d0.luminance_scale())
+            );
+        }
+        let hdr = Display {
+            tonemap: Tonemap::None,
+            exposure_ev: 1.0,
+        };
+        assert_eq!(hdr.map_luminance(7.5), 15.0);
+    }
+
+    #[test]
+    fn standard_curves_published_points() {
+        // Reinhard: L = 1 → 1/2. ACES fit: L = 1 → 2.54 / 3.16.
+        assert!((Tonemap::Reinhard.curve(1.0) - 0.5).abs() < 1e-15);
+        assert!((Tonemap::AcesFilmic.curve(1.0) - 2.54 / 3.16).abs() < 1e-15);
+        assert_eq!(Tonemap::AcesFilmic.curve(0.0), 0.0);
+        assert_eq!(Tonemap::AcesFilmic.curve(1e9), 1.0);
+        for name in ["seed", "reinhard", "aces", "none"] {
+            assert_eq!(Tonemap::from_name(name).unwrap().name(), name);
         }
     }
 

@@ -27,6 +27,32 @@ pub enum Parameter {
     TextureHeight,
     /// Side of the square preview image in pixels.
     PreviewSize,
+    /// The tone map (and what it requires of the output).
+    Tonemap,
+    /// Exposure correction in EV.
+    Exposure,
+    /// Width of the equirectangular environment map in pixels.
+    EnvironmentWidth,
+    /// Ground albedo under the environment map's horizon.
+    GroundAlbedo,
+    /// Observer latitude, degrees north.
+    Latitude,
+    /// Observer longitude, degrees east.
+    Longitude,
+    /// Observer elevation, metres.
+    Elevation,
+    /// Local date of a sequence.
+    Date,
+    /// Local start time of a sequence.
+    StartTime,
+    /// Local end time of a sequence.
+    EndTime,
+    /// Time step of a sequence, seconds.
+    Step,
+    /// Local time minus UTC.
+    UtcOffset,
+    /// Which part of a sequence a run renders.
+    Shard,
 }
 
 impl fmt::Display for Parameter {
@@ -42,6 +68,19 @@ impl fmt::Display for Parameter {
             Parameter::TextureWidth => "texture width",
             Parameter::TextureHeight => "texture height",
             Parameter::PreviewSize => "preview size",
+            Parameter::Tonemap => "tone map",
+            Parameter::Exposure => "exposure (EV)",
+            Parameter::EnvironmentWidth => "environment map width",
+            Parameter::GroundAlbedo => "ground albedo",
+            Parameter::Latitude => "latitude (degrees north)",
+            Parameter::Longitude => "longitude (degrees east)",
+            Parameter::Elevation => "elevation (m)",
+            Parameter::Date => "date",
+            Parameter::StartTime => "start time",
+            Parameter::EndTime => "end time",
+            Parameter::Step => "time step (s)",
+            Parameter::UtcOffset => "UTC offset",
+            Parameter::Shard => "shard",
         })
     }
 }

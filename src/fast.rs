@@ -18,7 +18,7 @@
 //! luminances keep their relative precision. The deviation from the f64 path over the
 //! whole domain is measured in `tests/fast_path.rs` and reported in the README.
 
-use crate::colour::{Tonemap, MIN_CHROMATICITY_Y, SEED_TONEMAP_SCALE_KCD, XYZ_TO_LINEAR_SRGB};
+use crate::colour::{Display, Tonemap, MIN_CHROMATICITY_Y, XYZ_TO_LINEAR_SRGB};
 use crate::frame::sin_cos_zenith;
 use crate::sky::Preetham1999;
 
@@ -40,8 +40,13 @@ pub struct SkyKernelF32 {
     sin_sun_zenith: f64,
     gradation: [(f64, f64); 3],
     scale: [f64; 3],
-    /// log₂e / 25 kcd/m²: the seed tone map as `1 − 2^(−Y·s)`.
-    tonemap_inv_scale: f32,
+    tonemap: Tonemap,
+    /// [`Display::luminance_scale`]: kcd/m² → the curve's input `L`.
+    luminance_scale: f32,
+    /// `luminance_scale · log₂e`: the seed curve as `1 − 2^(−Y·s)`.
+    luminance_scale_log2e: f32,
+    /// Upper clamp of RGB channels (1, or ∞ for HDR).
+    channel_max: f32,
     matrix: [[f32; 3]; 3],
 }
 
@@ -54,14 +59,14 @@ pub struct RowConstants {
 }
 
 impl SkyKernelF32 {
-    /// Precomputes the kernel for a sky and a tone map.
-    pub fn new(sky: &Preetham1999, tonemap: Tonemap) -> Self {
+    /// Precomputes the kernel for a sky and a display transform (tone map and exposure).
+    pub fn new(sky: &Preetham1999, display: impl Into<Display>) -> Self {
+        let display = display.into();
         let co = sky.coefficients();
         let z = sky.zenith();
         let zenith_values = [z.luminance, z.x, z.y];
         let sun = sky.sun();
         let scale = std::array::from_fn(|i| zenith_values[i] / co[i].perez(1.0, sun.zenith));
-        let Tonemap::Seed = tonemap;
         Self {
             c: co.map(|k| k.c as f32),
             d: co.map(|k| (k.d * std::f64::consts::LOG2_E) as f32),
@@ -71,7 +76,10 @@ impl SkyKernelF32 {
             sin_sun_zenith: sin_cos_zenith(sun.zenith).0,
             gradation: co.map(|k| (k.a, k.b)),
             scale,
-            tonemap_inv_scale: (std::f64::consts::LOG2_E / SEED_TONEMAP_SCALE_KCD) as f32,
+            tonemap: display.tonemap,
+            luminance_scale: display.luminance_scale() as f32,
+            luminance_scale_log2e: (display.luminance_scale() * std::f64::consts::LOG2_E) as f32,
+            channel_max: display.channel_max() as f32,
             matrix: XYZ_TO_LINEAR_SRGB.map(|r| r.map(|v| v as f32)),
         }
     }
@@ -160,14 +168,39 @@ impl SkyKernelF32 {
                 yxy[i][l] = k * (1.0 + c * exp2_in_range(d * gamma[l]) + e * cos2[l]);
             }
         }
+        let mut mapped: V = [0.0; LANES];
+        match self.tonemap {
+            Tonemap::Seed => {
+                for l in 0..LANES {
+                    mapped[l] = -exp2m1_f32(-yxy[0][l] * self.luminance_scale_log2e);
+                }
+            }
+            Tonemap::Reinhard => {
+                for l in 0..LANES {
+                    let v = yxy[0][l] * self.luminance_scale;
+                    mapped[l] = v / (1.0 + v);
+                }
+            }
+            Tonemap::AcesFilmic => {
+                for l in 0..LANES {
+                    let v = yxy[0][l] * self.luminance_scale;
+                    let a = v * (2.51 * v + 0.03) / (v * (2.43 * v + 0.59) + 0.14);
+                    mapped[l] = a.max(0.0).min(1.0);
+                }
+            }
+            Tonemap::None => {
+                for l in 0..LANES {
+                    mapped[l] = yxy[0][l] * self.luminance_scale;
+                }
+            }
+        }
         let mut xyz: [V; 3] = [[0.0; LANES]; 3];
         for l in 0..LANES {
-            let mapped = -exp2m1_f32(-yxy[0][l] * self.tonemap_inv_scale);
             let (x, y) = (yxy[1][l], yxy[2][l]);
             let valid = y > MIN_CHROMATICITY_Y as f32;
-            let s = if valid { mapped / y } else { 0.0 };
+            let s = if valid { mapped[l] / y } else { 0.0 };
             xyz[0][l] = x * s;
-            xyz[1][l] = if valid { mapped } else { 0.0 };
+            xyz[1][l] = if valid { mapped[l] } else { 0.0 };
             xyz[2][l] = (1.0 - x - y) * s;
         }
         let m = &self.matrix;
@@ -175,7 +208,7 @@ impl SkyKernelF32 {
         for r in 0..3 {
             for l in 0..LANES {
                 let v = m[r][0] * xyz[0][l] + m[r][1] * xyz[1][l] + m[r][2] * xyz[2][l];
-                rgb[r][l] = v.max(0.0).min(1.0);
+                rgb[r][l] = v.max(0.0).min(self.channel_max);
             }
         }
         rgb

@@ -6,9 +6,11 @@
 //! asked for.
 
 use crate::bake::{self, ColourEncoding, Precision, PreviewSource, TextureSpec};
-use crate::colour::Tonemap;
+use crate::colour::{Display, Tonemap, EXPOSURE_EV_LIMIT};
 use crate::dome::{DomeMesh, DomeSpec};
+use crate::environment::{self, EnvironmentFormat, EnvironmentSpec};
 use crate::error::Error;
+use crate::error::{Parameter, ParameterError};
 use crate::glb::{self, DomeContent, TextureContent};
 use crate::output::{check_output_path, StagedFile};
 use crate::sky::Preetham1999;
@@ -26,8 +28,42 @@ pub struct DomeSettings {
     pub colour_encoding: ColourEncoding,
     /// The display tone map.
     pub tonemap: Tonemap,
+    /// Exposure correction before the tone map, EV (stops); 0 = none.
+    pub exposure_ev: f64,
     /// The arithmetic of the sky evaluation.
     pub precision: Precision,
+}
+
+impl DomeSettings {
+    /// The display transform (tone map and exposure).
+    pub fn display(&self) -> Display {
+        Display {
+            tonemap: self.tonemap,
+            exposure_ev: self.exposure_ev,
+        }
+    }
+
+    /// Checks the combination: exposure within ±20 EV; an HDR tone map (`none`) needs a
+    /// texture, since glTF keeps `COLOR_0` in [0, 1].
+    pub fn check(&self) -> Result<(), ParameterError> {
+        if !(-EXPOSURE_EV_LIMIT..=EXPOSURE_EV_LIMIT).contains(&self.exposure_ev) {
+            return Err(ParameterError::new(
+                Parameter::Exposure,
+                self.exposure_ev,
+                "-20 ≤ EV ≤ 20",
+                "2^20 covers every sky from night to the sun's disc",
+            ));
+        }
+        if self.tonemap == Tonemap::None && self.texture.is_none() {
+            return Err(ParameterError::new(
+                Parameter::Tonemap,
+                "none",
+                "seed, reinhard or aces without a texture; none only with --texture",
+                "linear HDR values exceed 1, and glTF keeps COLOR_0 in [0, 1]: HDR goes into an emissive texture",
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// The baked sky of one dome: what goes into the file.
@@ -37,6 +73,8 @@ pub struct Baked {
     pub colours: Option<Vec<[f32; 3]>>,
     /// The sRGB texture and its PNG encoding.
     pub texture: Option<(image::RgbImage, Vec<u8>)>,
+    /// For an HDR texture, the emissive strength that restores its radiance scale.
+    pub hdr_strength: Option<f32>,
 }
 
 /// Wall time of each stage.
@@ -76,6 +114,18 @@ pub struct Report {
     pub timings: Timings,
 }
 
+/// Degrees recovered from radians carry rounding residue (60° → 59.99999999999999);
+/// a value within 1e-12° of a multiple of 1e-9° is snapped to it for the
+/// metadata, anything else is kept as it is.
+fn clean_degrees(x: f64) -> f64 {
+    let snapped = (x * 1e9).round() / 1e9;
+    if (snapped - x).abs() <= 1e-12 {
+        snapped
+    } else {
+        x
+    }
+}
+
 /// The mesh `extras` (CONVENTIONS.md §5): the inputs that made the dome.
 pub fn provenance(
     sky: &Preetham1999,
@@ -87,13 +137,20 @@ pub fn provenance(
     };
     put("model", "preetham1999".into());
     put("turbidity", sky.turbidity().into());
-    put("sun_zenith_deg", sky.sun().zenith.to_degrees().into());
-    put("sun_azimuth_deg", sky.sun().azimuth.to_degrees().into());
+    put(
+        "sun_zenith_deg",
+        clean_degrees(sky.sun().zenith.to_degrees()).into(),
+    );
+    put(
+        "sun_azimuth_deg",
+        clean_degrees(sky.sun().azimuth.to_degrees()).into(),
+    );
     put("rings", settings.dome.rings().into());
     put("segments", settings.dome.segments().into());
     put("radius_m", settings.dome.radius_m().into());
     put("tonemap", settings.tonemap.name().into());
     put("precision", settings.precision.name().into());
+    put("exposure_ev", settings.exposure_ev.into());
     put("luminance_unit", "kcd/m2".into());
     put(
         "colour_space",
@@ -110,25 +167,59 @@ pub fn provenance(
     m
 }
 
+/// [`provenance`] plus what the bake decided: for an HDR texture, how to recover
+/// absolute luminance from it.
+pub fn provenance_of(
+    sky: &Preetham1999,
+    settings: &DomeSettings,
+    baked: &Baked,
+) -> serde_json::Map<String, serde_json::Value> {
+    let mut m = provenance(sky, settings);
+    if let Some(strength) = baked.hdr_strength {
+        m.insert(
+            "hdr".into(),
+            serde_json::json!({
+                "emissive_strength": strength,
+                "unit": "kcd/m2",
+                "meaning": "sRGB-decoded emissiveTexture x emissive_strength = linear sRGB (D65) whose luminance Y is 2^exposure_ev x the sky luminance in kcd/m2",
+            }),
+        );
+    }
+    m
+}
+
 /// Bakes what `settings` asks for on an existing mesh (built once, reused per frame).
 pub fn bake(sky: &Preetham1999, mesh: &DomeMesh, settings: &DomeSettings) -> Result<Baked, Error> {
+    settings.check()?;
+    let display = settings.display();
     match settings.texture {
+        Some(spec) if display.is_hdr() => {
+            let hdr = bake::bake_hdr_texture(sky, spec, display, settings.precision);
+            let png = bake::encode_png(&hdr.image).map_err(|e| Error::Encode(e.to_string()))?;
+            Ok(Baked {
+                colours: None,
+                texture: Some((hdr.image, png)),
+                hdr_strength: Some(hdr.strength),
+            })
+        }
         Some(spec) => {
-            let img = bake::bake_texture(sky, spec, settings.tonemap, settings.precision);
+            let img = bake::bake_texture(sky, spec, display, settings.precision);
             let png = bake::encode_png(&img).map_err(|e| Error::Encode(e.to_string()))?;
             Ok(Baked {
                 colours: None,
                 texture: Some((img, png)),
+                hdr_strength: None,
             })
         }
         None => Ok(Baked {
             colours: Some(bake::bake_vertex_colours(
                 sky,
                 mesh,
-                settings.tonemap,
+                display,
                 settings.precision,
             )),
             texture: None,
+            hdr_strength: None,
         }),
     }
 }
@@ -144,10 +235,11 @@ pub fn content<'a>(
         mesh,
         colours: baked.colours.as_deref(),
         colour_encoding: settings.colour_encoding,
-        texture: baked
-            .texture
-            .as_ref()
-            .map(|(pixels, png)| TextureContent { png, pixels }),
+        texture: baked.texture.as_ref().map(|(pixels, png)| TextureContent {
+            png,
+            pixels,
+            hdr_strength: baked.hdr_strength,
+        }),
         extras,
     }
 }
@@ -193,6 +285,40 @@ pub fn preview(
     Ok(bake::render_sky_chart(source, side)?)
 }
 
+/// The `.osgt` scene of a vertex-coloured dome: OSG's +Z-up frame (north = +Y,
+/// east = +X, as Blender shows glTF), colours as a client decodes them from the `.glb`
+/// but **sRGB-encoded**, because OpenSceneGraph 3.6 puts vertex colours on screen
+/// without an sRGB framebuffer: what OSG shows then matches three.js and Blender.
+pub fn osgt_bytes(
+    mesh: &DomeMesh,
+    colours: &[[f32; 3]],
+    settings: &DomeSettings,
+) -> Result<Vec<u8>, Error> {
+    let positions: Vec<[f32; 3]> = mesh
+        .positions
+        .iter()
+        .map(|&p| crate::osgt::y_up_to_z_up(p))
+        .collect();
+    let normals: Vec<[f32; 3]> = mesh
+        .normals
+        .iter()
+        .map(|&n| crate::osgt::y_up_to_z_up(n))
+        .collect();
+    let display: Vec<[f32; 3]> = colours
+        .iter()
+        .map(|c| {
+            c.map(|ch| {
+                crate::colour::linear_to_srgb(settings.colour_encoding.stored_value(ch) as f64)
+                    as f32
+            })
+        })
+        .collect();
+    let mut out = Vec::new();
+    crate::osgt::write_osgt(&mut out, &positions, &normals, &display, &mesh.indices)
+        .map_err(|e| Error::Encode(e.to_string()))?;
+    Ok(out)
+}
+
 /// A preview request: path and square side in pixels.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PreviewRequest {
@@ -202,18 +328,68 @@ pub struct PreviewRequest {
     pub side: u32,
 }
 
-/// Generates one dome file (and optionally its preview) from a sky and settings.
-/// Output paths are checked before any work; the files appear only if every step,
-/// including verification, succeeded.
+/// An environment map request: path (its extension picks `.hdr` or `.exr`) and spec.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvironmentRequest {
+    /// Where the map goes.
+    pub path: PathBuf,
+    /// Its format.
+    pub format: EnvironmentFormat,
+    /// Size, ground and exposure.
+    pub spec: EnvironmentSpec,
+}
+
+/// Files written beside the dome, each only when asked for.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Extras {
+    /// The all-sky chart.
+    pub preview: Option<PreviewRequest>,
+    /// The equirectangular HDR environment map.
+    pub environment: Option<EnvironmentRequest>,
+    /// An OpenSceneGraph `.osgt` scene of the same dome (vertex colours only).
+    pub osgt: Option<PathBuf>,
+}
+
+/// Generates one dome file (and optionally its preview); see [`generate_with`].
 pub fn generate(
     sky: &Preetham1999,
     settings: &DomeSettings,
     path: &Path,
     preview_request: Option<&PreviewRequest>,
 ) -> Result<Report, Error> {
+    let extras = Extras {
+        preview: preview_request.cloned(),
+        ..Extras::default()
+    };
+    generate_with(sky, settings, path, &extras)
+}
+
+/// Generates one dome file and the extra files asked for. Every output path is checked
+/// before any work; the files appear only if every step, including read-back
+/// verification of each, succeeded.
+pub fn generate_with(
+    sky: &Preetham1999,
+    settings: &DomeSettings,
+    path: &Path,
+    outputs: &Extras,
+) -> Result<Report, Error> {
+    let preview_request = outputs.preview.as_ref();
+    settings.check()?;
     check_output_path(path)?;
     if let Some(p) = preview_request {
         check_output_path(&p.path)?;
+    }
+    if let Some(e) = &outputs.environment {
+        check_output_path(&e.path)?;
+    }
+    if let Some(p) = &outputs.osgt {
+        if settings.texture.is_some() {
+            return Err(Error::OutputPath {
+                path: p.clone(),
+                why: "an .osgt scene carries vertex colours; leave out --texture".into(),
+            });
+        }
+        check_output_path(p)?;
     }
     let mut timings = Timings::default();
     let t = Instant::now();
@@ -221,8 +397,8 @@ pub fn generate(
     timings.tessellate = t.elapsed();
 
     let t = Instant::now();
-    let extras = provenance(sky, settings);
     let baked = bake(sky, &mesh, settings)?;
+    let extras = provenance_of(sky, settings, &baked);
     timings.evaluate = t.elapsed();
 
     let t = Instant::now();
@@ -242,9 +418,38 @@ pub fn generate(
         }
         None => None,
     };
+    let staged_environment = match &outputs.environment {
+        Some(e) => {
+            let (img, _ground) = environment::bake_environment(sky, e.spec, settings.precision);
+            let bytes = environment::encode_environment(&img, e.format)
+                .map_err(|err| Error::Encode(err.to_string()))?;
+            let staged = StagedFile::write(&e.path, &bytes)?;
+            environment::verify_environment(&staged.read_back()?, &img, e.format).map_err(
+                |why| Error::Verification {
+                    path: e.path.clone(),
+                    why,
+                },
+            )?;
+            Some(staged)
+        }
+        None => None,
+    };
+    let staged_osgt = match (&outputs.osgt, &baked.colours) {
+        (Some(p), Some(colours)) => Some(StagedFile::write(
+            p,
+            &osgt_bytes(&mesh, colours, settings)?,
+        )?),
+        _ => None,
+    };
     let path = staged.commit()?;
+    if let Some(p) = staged_osgt {
+        p.commit()?;
+    }
     if let Some(p) = staged_preview {
         p.commit()?;
+    }
+    if let Some(e) = staged_environment {
+        e.commit()?;
     }
     Ok(Report {
         path,

@@ -10,7 +10,12 @@
 //! - with a texture, the texture is the `baseColorTexture` and **no `COLOR_0` is
 //!   written**. Under unlit, three.js and Blender honour only the base colour, and
 //!   both multiply `COLOR_0` into it, so a file with both would show texture × COLOR_0;
-//!   leaving `COLOR_0` out makes the sky show exactly once.
+//!   leaving `COLOR_0` out makes the sky show exactly once;
+//! - with an **HDR** texture (`--tonemap none`) the material cannot be unlit (unlit
+//!   clients ignore emission): it is a black, rough, non-metallic base with
+//!   `KHR_materials_specular` factor 0 (no reflections) and the texture as
+//!   `emissiveTexture` scaled by `KHR_materials_emissive_strength`, again without
+//!   `COLOR_0`.
 
 use crate::bake::ColourEncoding;
 use crate::dome::DomeMesh;
@@ -40,6 +45,10 @@ pub struct TextureContent<'a> {
     pub png: &'a [u8],
     /// The sRGB 8-bit pixels the PNG encodes.
     pub pixels: &'a image::RgbImage,
+    /// For an HDR texture, the factor that turns the decoded linear texel into
+    /// radiance: written as `KHR_materials_emissive_strength` with the texture as
+    /// `emissiveTexture`. `None` for an LDR texture (unlit `baseColorTexture`).
+    pub hdr_strength: Option<f32>,
 }
 
 /// `asset.generator`: `"domegen <version>"`.
@@ -48,6 +57,8 @@ pub fn generator() -> String {
 }
 
 const UNLIT: &str = "KHR_materials_unlit";
+const EMISSIVE_STRENGTH: &str = "KHR_materials_emissive_strength";
+const SPECULAR: &str = "KHR_materials_specular";
 
 /// Binary buffer under construction: views are 4-byte aligned.
 struct BinBuilder {
@@ -212,10 +223,9 @@ pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
             extras: Default::default(),
             min_version: None,
         },
-        extensions_used: vec![UNLIT.to_string()],
         ..Default::default()
     };
-    let base_color_texture = if let Some(tex) = &content.texture {
+    let texture_info = if let Some(tex) = &content.texture {
         let view = bin.push(tex.png, None, None);
         let image = root.push(json::Image {
             buffer_view: Some(view),
@@ -250,29 +260,46 @@ pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
     } else {
         None
     };
-    let material = root.push(json::Material {
-        alpha_cutoff: None,
-        alpha_mode: Valid(json::material::AlphaMode::Opaque),
-        double_sided: false,
-        name: Some("sky_unlit".into()),
-        pbr_metallic_roughness: json::material::PbrMetallicRoughness {
-            base_color_factor: json::material::PbrBaseColorFactor([1.0; 4]),
-            base_color_texture,
-            metallic_factor: json::material::StrengthFactor(0.0),
-            roughness_factor: json::material::StrengthFactor(1.0),
-            metallic_roughness_texture: None,
-            extensions: None,
-            extras: Default::default(),
-        },
-        normal_texture: None,
-        occlusion_texture: None,
-        emissive_texture: None,
-        emissive_factor: json::material::EmissiveFactor([0.0; 3]),
-        extensions: Some(json::extensions::material::Material {
-            unlit: Some(json::extensions::material::Unlit {}),
-        }),
-        extras: Default::default(),
-    });
+    let hdr_strength = content.texture.and_then(|t| t.hdr_strength);
+    let material = match hdr_strength {
+        None => material(
+            "sky_unlit",
+            [1.0; 4],
+            texture_info,
+            None,
+            json::extensions::material::Material {
+                unlit: Some(json::extensions::material::Unlit {}),
+                ..Default::default()
+            },
+        ),
+        Some(strength) => material(
+            "sky_emissive_hdr",
+            [0.0, 0.0, 0.0, 1.0],
+            None,
+            texture_info,
+            json::extensions::material::Material {
+                emissive_strength: Some(json::extensions::material::EmissiveStrength {
+                    emissive_strength: json::extensions::material::EmissiveStrengthFactor(strength),
+                }),
+                specular: Some(json::extensions::material::Specular {
+                    specular_factor: json::extensions::material::SpecularFactor(0.0),
+                    specular_texture: None,
+                    specular_color_factor: json::extensions::material::SpecularColorFactor(
+                        [1.0; 3],
+                    ),
+                    specular_color_texture: None,
+                    extras: Default::default(),
+                }),
+                ..Default::default()
+            },
+        ),
+    };
+    root.extensions_used = if hdr_strength.is_some() {
+        vec![EMISSIVE_STRENGTH.to_string(), SPECULAR.to_string()]
+    } else {
+        vec![UNLIT.to_string()]
+    };
+    let material = root.push(material);
     root.accessors = accessors;
     while bin.data.len() % 4 != 0 {
         bin.data.push(0);
@@ -315,6 +342,42 @@ pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
     root.scene = Some(scene);
     let json_text = json::serialize::to_string(&root).map_err(|e| e.to_string())?;
     Ok(glb_container(json_text.as_bytes(), &bin.data))
+}
+
+/// A single-sided, opaque, rough dielectric material.
+fn material(
+    name: &str,
+    base_color: [f32; 4],
+    base_color_texture: Option<json::texture::Info>,
+    emissive_texture: Option<json::texture::Info>,
+    extensions: json::extensions::material::Material,
+) -> json::Material {
+    let emissive = if emissive_texture.is_some() {
+        [1.0; 3]
+    } else {
+        [0.0; 3]
+    };
+    json::Material {
+        alpha_cutoff: None,
+        alpha_mode: Valid(json::material::AlphaMode::Opaque),
+        double_sided: false,
+        name: Some(name.into()),
+        pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+            base_color_factor: json::material::PbrBaseColorFactor(base_color),
+            base_color_texture,
+            metallic_factor: json::material::StrengthFactor(0.0),
+            roughness_factor: json::material::StrengthFactor(1.0),
+            metallic_roughness_texture: None,
+            extensions: None,
+            extras: Default::default(),
+        },
+        normal_texture: None,
+        occlusion_texture: None,
+        emissive_texture,
+        emissive_factor: json::material::EmissiveFactor(emissive),
+        extensions: Some(extensions),
+        extras: Default::default(),
+    }
 }
 
 /// Packs a JSON chunk (padded with spaces) and a BIN chunk (padded with zeros) into a
@@ -443,12 +506,36 @@ pub fn verify(bytes: &[u8], content: &DomeContent<'_>) -> Result<(), String> {
                 return Err("TEXCOORD_0 differs".into());
             }
             let material = prim.material();
-            let info = material
-                .pbr_metallic_roughness()
-                .base_color_texture()
-                .ok_or("material has no baseColorTexture")?;
+            let texture = match tex.hdr_strength {
+                None => {
+                    if !material.unlit() {
+                        return Err("an LDR textured dome must be unlit".into());
+                    }
+                    material
+                        .pbr_metallic_roughness()
+                        .base_color_texture()
+                        .ok_or("material has no baseColorTexture")?
+                        .texture()
+                }
+                Some(strength) => {
+                    if material.emissive_strength() != Some(strength) {
+                        return Err(format!(
+                            "emissive strength {:?}, expected {strength}",
+                            material.emissive_strength()
+                        ));
+                    }
+                    if material.pbr_metallic_roughness().base_color_factor() != [0.0, 0.0, 0.0, 1.0]
+                    {
+                        return Err("an HDR dome's base colour must be black".into());
+                    }
+                    material
+                        .emissive_texture()
+                        .ok_or("material has no emissiveTexture")?
+                        .texture()
+                }
+            };
             let img = images
-                .get(info.texture().source().index())
+                .get(texture.source().index())
                 .ok_or("texture image missing")?;
             if img.format != gltf::image::Format::R8G8B8 {
                 return Err(format!(

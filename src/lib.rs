@@ -5,14 +5,19 @@
 //!
 //! Module map (dependencies point down the list, never up):
 //! - [`colour`]: Yxy → XYZ → linear sRGB, tone maps, the sRGB curve (depends on nothing);
+//! - [`delta_e`]: CIEDE2000 colour differences (Sharma, Wu & Dalal 2005);
 //! - [`frame`]: the direction frame and angles (+Y up, north = −Z, east = +X);
 //! - [`sky`]: the Preetham 1999 model (knows nothing of meshes, images or glTF);
+//! - [`solar`]: the sun's position from date, time and place (NREL SPA, Reda & Andreas 2004);
 //! - [`dome`]: hemisphere tessellation;
 //! - [`fast`]: the vectorisable f32 sky kernel for row-structured grids;
 //! - [`bake`]: vertex colours, textures and the preview chart from a sky and a dome;
+//! - [`environment`]: equirectangular HDR environment maps (`.hdr`, `.exr`);
 //! - [`glb`]: glTF writing and verification by reading back;
+//! - [`osgt`]: OpenSceneGraph native ASCII scenes for OSG 3.6 users;
 //! - [`output`]: atomic file writes;
-//! - [`generate`]: the whole job for one dome.
+//! - [`generate`]: the whole job for one dome;
+//! - [`timelapse`]: sequences of domes over a day for a place.
 //!
 //! ```no_run
 //! use domegen::{bake::ColourEncoding, colour::Tonemap, dome::DomeSpec, generate, sky};
@@ -22,6 +27,7 @@
 //!     texture: None,
 //!     colour_encoding: ColourEncoding::Float,
 //!     tonemap: Tonemap::Seed,
+//!     exposure_ev: 0.0,
 //!     precision: Default::default(),
 //! };
 //! let report = generate::generate(&sky, &settings, "sky.glb".as_ref(), None)?;
@@ -32,13 +38,18 @@
 
 pub mod bake;
 pub mod colour;
+pub mod delta_e;
 pub mod dome;
+pub mod environment;
 pub mod error;
 pub mod fast;
 pub mod frame;
 pub mod generate;
 pub mod glb;
+pub mod osgt;
 pub mod output;
 pub mod sky;
+pub mod solar;
+pub mod timelapse;
 
 pub use error::{Error, Parameter, ParameterError};

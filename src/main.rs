@@ -6,8 +6,8 @@ mod cli;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let args = match cli::parse() {
-        Ok(args) => args,
+    let job = match cli::parse() {
+        Ok(job) => job,
         Err(cli::Exit::Clap(e)) => {
             let _ = e.print();
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
@@ -17,7 +17,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    match cli::run(&args) {
+    match cli::run(&job) {
         Ok(line) => {
             println!("{line}");
             ExitCode::SUCCESS

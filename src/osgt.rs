@@ -19,7 +19,7 @@
 //! mapping is a rotation, so the triangles stay counter-clockwise seen from the centre.
 //!
 //! # Colour
-//! `colors_linear` are the linear values of the `.glb`'s `COLOR_0` and are written unchanged
+//! `colors` are the linear values of the `.glb`'s `COLOR_0` and are written unchanged
 //! (alpha 1). OSG applies **no** sRGB encoding by default: its fixed-function and default
 //! shader paths send vertex colours straight to a non-sRGB framebuffer (`osgviewer` does not
 //! enable `GL_FRAMEBUFFER_SRGB`). So a user sees the linear values displayed as if they were
@@ -45,7 +45,7 @@ pub fn y_up_to_z_up(v: [f32; 3]) -> [f32; 3] {
 ///
 /// * `positions`: one entry per vertex, written verbatim (see the module docs on the frame).
 /// * `normals`: empty, or one per vertex (domegen's point toward the centre).
-/// * `colors_linear`: empty, or one linear RGB triple per vertex, each channel in [0, 1];
+/// * `colors`: empty, or one linear RGB triple per vertex, each channel in [0, 1];
 ///   written as a `Vec4Array` with alpha 1, unchanged (OSG shows them without sRGB encoding).
 /// * `indices`: triangles, three per face, counter-clockwise seen from the side meant to be
 ///   visible; each must be less than `positions.len()`.
@@ -53,7 +53,7 @@ pub fn y_up_to_z_up(v: [f32; 3]) -> [f32; 3] {
 /// Numbers use Rust's shortest round-trip formatting, so OSG reads back the same `f32`s.
 ///
 /// # Errors
-/// `io::ErrorKind::InvalidInput` (nothing is written) when `normals` or `colors_linear` is
+/// `io::ErrorKind::InvalidInput` (nothing is written) when `normals` or `colors` is
 /// neither empty nor as long as `positions`, when `indices.len()` is not a multiple of 3 or an
 /// index is out of range, when any value is not finite, or when a colour lies outside [0, 1];
 /// otherwise any error of `out`.
@@ -61,10 +61,10 @@ pub fn write_osgt(
     out: &mut impl Write,
     positions: &[[f32; 3]],
     normals: &[[f32; 3]],
-    colors_linear: &[[f32; 3]],
+    colors: &[[f32; 3]],
     indices: &[u32],
 ) -> io::Result<()> {
-    validate(positions, normals, colors_linear, indices)?;
+    validate(positions, normals, colors, indices)?;
     let mut id = 0u32;
     let mut next_id = || {
         id += 1;
@@ -112,13 +112,13 @@ pub fn write_osgt(
     if !normals.is_empty() {
         write_vec3_array(out, "NormalArray", next_id(), normals)?;
     }
-    if !colors_linear.is_empty() {
+    if !colors.is_empty() {
         writeln!(out, "      ColorArray TRUE {{")?;
         writeln!(out, "        osg::Vec4Array {{")?;
         writeln!(out, "          UniqueID {}", next_id())?;
         writeln!(out, "          Binding BIND_PER_VERTEX")?;
-        writeln!(out, "          vector {} {{", colors_linear.len())?;
-        for c in colors_linear {
+        writeln!(out, "          vector {} {{", colors.len())?;
+        for c in colors {
             writeln!(out, "            {} {} {} 1", c[0], c[1], c[2])?;
         }
         writeln!(out, "          }}")?;

@@ -48,8 +48,15 @@ pub struct StagedFile {
 }
 
 impl StagedFile {
-    /// Writes `bytes` to a temporary file in `target`'s folder and syncs it.
+    /// Writes `bytes` to a temporary file in `target`'s folder and syncs it to disk.
     pub fn write(target: &Path, bytes: &[u8]) -> Result<Self, Error> {
+        Self::write_with(target, bytes, true)
+    }
+
+    /// Like [`StagedFile::write`]; `durable: false` skips the `fsync`. The rename is
+    /// still atomic, so an interrupted process (Ctrl-C, SIGKILL) never leaves a partial
+    /// file; only a power loss could lose an un-synced frame. Time-lapse frames use it.
+    pub fn write_with(target: &Path, bytes: &[u8], durable: bool) -> Result<Self, Error> {
         let io = |context: String| move |source| Error::Io { context, source };
         let dir = parent_dir(target);
         let mut temp = tempfile::Builder::new()
@@ -61,7 +68,13 @@ impl StagedFile {
                 dir.display()
             )))?;
         temp.write_all(bytes)
-            .and_then(|_| temp.as_file().sync_all())
+            .and_then(|_| {
+                if durable {
+                    temp.as_file().sync_all()
+                } else {
+                    Ok(())
+                }
+            })
             .map_err(io(format!("writing {}", temp.path().display())))?;
         Ok(Self {
             temp,
@@ -82,9 +95,20 @@ impl StagedFile {
         })
     }
 
-    /// Renames the file into place (atomic on one filesystem).
+    /// Renames the file into place (atomic on one filesystem). The file gets the
+    /// ordinary mode of a new file (0644 on Unix) rather than the temporary file's 0600,
+    /// so web servers and other users can read it.
     pub fn commit(self) -> Result<PathBuf, Error> {
         let target = self.target.clone();
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            std::fs::set_permissions(self.temp.path(), std::fs::Permissions::from_mode(0o644))
+                .map_err(|source| Error::Io {
+                    context: format!("setting permissions of {}", self.temp.path().display()),
+                    source,
+                })?;
+        }
         self.temp.persist(&target).map_err(|e| Error::Io {
             context: format!("renaming into {}", target.display()),
             source: e.error,

@@ -453,6 +453,7 @@ fn minimal_large_and_extreme_meshes_write_and_verify() {
             texture: None,
             colour_encoding: Default::default(),
             tonemap: Tonemap::Seed,
+            exposure_ev: 0.0,
             precision: Default::default(),
         };
         let path = dir.path().join(name);

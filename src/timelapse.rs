@@ -1,0 +1,536 @@
+//! Time-lapse sequences: one dome per time step over a span of a day, for a place, with
+//! the sun from NREL SPA ([`crate::solar`]).
+//!
+//! Only the work that changes is done per frame: the mesh (positions, normals, UVs,
+//! indices) is built once and shared; per frame only the sun, and so the colours or
+//! texture, is computed. Frames run in parallel (rayon) and are written as they finish,
+//! so memory stays bounded however long the sequence.
+//!
+//! - **Sun position**: SPA's topocentric position with refraction for a standard
+//!   atmosphere at the observer's elevation, and ΔT from Espenak & Meeus. The
+//!   refraction-corrected (apparent) zenith angle is the Preetham θs; the manifest also
+//!   records the geometric one.
+//! - **Sun below the horizon** (apparent zenith > 90°): outside the Preetham model; the
+//!   frame is **not written** and its manifest entry has status `below_horizon` and no
+//!   file. A polar night gives a manifest with every frame `below_horizon`.
+//! - **Never lose work**: each frame is written to a temporary file in the folder, read
+//!   back and verified, then renamed; an interrupted run leaves only complete frames
+//!   (stray `.domegen-*.part` files of a killed run are hidden and can be deleted).
+//!   `resume` keeps frames already present whose metadata match this run exactly.
+//!   The manifest is written atomically and describes every frame of the sequence,
+//!   whether this run, an earlier one or another shard made it.
+//! - **Shards**: shard `K/N` renders the frames with `index % N == K`; shards can share a
+//!   folder or be copied into one, and a final `resume` run over the merged folder
+//!   renders nothing and writes the complete manifest.
+
+use crate::dome::DomeMesh;
+use crate::error::{Error, Parameter, ParameterError};
+use crate::generate::{self, DomeSettings};
+use crate::glb;
+use crate::output::{check_output_path, StagedFile};
+use crate::sky::{sun_from_degrees, Preetham1999};
+use crate::solar::{self, Observer, UtcDateTime};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// Most frames in one sequence.
+pub const FRAMES_MAX: usize = 100_000;
+
+/// The frames of a sequence: a place, a local date, a span of local times and a step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sequence {
+    observer: Observer,
+    frames: Vec<FrameTime>,
+    description: serde_json::Value,
+}
+
+/// One frame's time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameTime {
+    /// Position in the sequence, from 0.
+    pub index: usize,
+    /// The instant, UTC.
+    pub utc: UtcDateTime,
+    /// Local civil time, ISO 8601 with its offset (e.g. `2003-10-17T12:30:30-07:00`).
+    pub local: String,
+}
+
+/// Formats a UTC offset in minutes as `±HH:MM`.
+pub fn format_utc_offset(minutes: i32) -> String {
+    let sign = if minutes < 0 { '-' } else { '+' };
+    let m = minutes.unsigned_abs();
+    format!("{sign}{:02}:{:02}", m / 60, m % 60)
+}
+
+fn local_iso(utc: &UtcDateTime, offset_minutes: i32) -> String {
+    let local = utc
+        .plus_seconds(60.0 * offset_minutes as f64)
+        .expect("a valid UTC time shifted by at most 18 h stays in range");
+    let iso = local.to_iso8601();
+    format!(
+        "{}{}",
+        iso.trim_end_matches('Z'),
+        format_utc_offset(offset_minutes)
+    )
+}
+
+fn bad(
+    parameter: Parameter,
+    value: impl std::fmt::Display,
+    allowed: &'static str,
+    why: &'static str,
+) -> ParameterError {
+    ParameterError::new(parameter, value, allowed, why)
+}
+
+impl Sequence {
+    /// Builds the sequence from local date `date` ("YYYY-MM-DD"), local `start` and `end`
+    /// ("HH:MM[:SS]", end inclusive; an end before the start runs past midnight), a
+    /// step in seconds, and the UTC offset (local − UTC) in minutes.
+    pub fn new(
+        observer: Observer,
+        date: &str,
+        start: &str,
+        end: &str,
+        step_s: f64,
+        utc_offset_minutes: i32,
+    ) -> Result<Self, ParameterError> {
+        let (y, mo, d) = UtcDateTime::parse_date(date).map_err(|_| {
+            bad(
+                Parameter::Date,
+                date,
+                "YYYY-MM-DD, years 1583 to 6000",
+                "the date must be a calendar date",
+            )
+        })?;
+        let parse_time = |t: &str, p: Parameter| {
+            UtcDateTime::parse_time(t).map_err(|_| {
+                bad(
+                    p,
+                    t,
+                    "HH:MM or HH:MM:SS, 00:00 to 23:59:59",
+                    "a local clock time",
+                )
+            })
+        };
+        let (sh, sm, ss) = parse_time(start, Parameter::StartTime)?;
+        let (eh, em, es) = parse_time(end, Parameter::EndTime)?;
+        if !(1.0..=86_400.0).contains(&step_s) {
+            return Err(bad(
+                Parameter::Step,
+                step_s,
+                "1 s to 24 h",
+                "at least one frame per day and at most one per second",
+            ));
+        }
+        let first =
+            UtcDateTime::from_local(y, mo, d, sh, sm, ss, utc_offset_minutes).map_err(|_| {
+                bad(
+                    Parameter::UtcOffset,
+                    format_utc_offset(utc_offset_minutes),
+                    "-18:00 to +18:00",
+                    "ISO 8601 offsets stop at ±18 h",
+                )
+            })?;
+        let start_s = (sh * 3600 + sm * 60) as f64 + ss;
+        let mut end_s = (eh * 3600 + em * 60) as f64 + es;
+        if end_s < start_s {
+            end_s += 86_400.0; // runs past midnight
+        }
+        let count = ((end_s - start_s) / step_s + 1e-9).floor() as usize + 1;
+        if count > FRAMES_MAX {
+            return Err(bad(
+                Parameter::Step,
+                step_s,
+                "at most 100000 frames per sequence",
+                "use a longer step or a shorter span",
+            ));
+        }
+        let frames = (0..count)
+            .map(|i| {
+                let utc = first.plus_seconds(i as f64 * step_s).map_err(|_| {
+                    bad(
+                        Parameter::Date,
+                        date,
+                        "YYYY-MM-DD, years 1583 to 6000",
+                        "the sequence leaves the supported years",
+                    )
+                })?;
+                Ok(FrameTime {
+                    index: i,
+                    local: local_iso(&utc, utc_offset_minutes),
+                    utc,
+                })
+            })
+            .collect::<Result<Vec<_>, ParameterError>>()?;
+        let description = serde_json::json!({
+            "latitude_deg": observer.latitude_deg(),
+            "longitude_deg": observer.longitude_deg(),
+            "elevation_m": observer.elevation_m(),
+            "date_local": date,
+            "start_local": start,
+            "end_local": end,
+            "step_s": step_s,
+            "utc_offset": format_utc_offset(utc_offset_minutes),
+            "sun_position": "NREL SPA (Reda & Andreas 2004), topocentric, refraction for a standard atmosphere; delta T by Espenak & Meeus",
+        });
+        Ok(Self {
+            observer,
+            frames,
+            description,
+        })
+    }
+
+    /// The frames.
+    pub fn frames(&self) -> &[FrameTime] {
+        &self.frames
+    }
+
+    /// The observer.
+    pub fn observer(&self) -> &Observer {
+        &self.observer
+    }
+
+    /// The sun seen at a frame's time.
+    pub fn sun_at(&self, frame: &FrameTime) -> solar::SolarPosition {
+        solar::spa_with_estimated_delta_t(&frame.utc, &self.observer)
+    }
+
+    /// Digits in zero-padded frame numbers (at least 4).
+    pub fn digits(&self) -> usize {
+        self.frames.len().saturating_sub(1).to_string().len().max(4)
+    }
+
+    /// The file name of a frame: `frame-0000.glb`, zero-padded and sortable.
+    pub fn file_name(&self, frame: &FrameTime) -> String {
+        format!("frame-{:0width$}.glb", frame.index, width = self.digits())
+    }
+}
+
+/// Which part of a sequence this run renders: frames with `index % count == index_k`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    k: usize,
+    n: usize,
+}
+
+impl Default for Shard {
+    fn default() -> Self {
+        Self { k: 0, n: 1 }
+    }
+}
+
+impl Shard {
+    /// Shard `k` of `n` (0 ≤ k < n, 1 ≤ n ≤ 100000).
+    pub fn new(k: usize, n: usize) -> Result<Self, ParameterError> {
+        if n == 0 || n > FRAMES_MAX || k >= n {
+            return Err(bad(
+                Parameter::Shard,
+                format!("{k}/{n}"),
+                "K/N with 0 ≤ K < N",
+                "shard K of N renders frames K, K+N, K+2N, …",
+            ));
+        }
+        Ok(Self { k, n })
+    }
+    /// Whether this shard renders frame `index`.
+    pub fn owns(&self, index: usize) -> bool {
+        index % self.n == self.k
+    }
+}
+
+/// How to run a sequence.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOptions {
+    /// The folder the frames and `manifest.json` go to (must exist).
+    pub out_dir: PathBuf,
+    /// Keep frames already present and valid instead of rendering them again.
+    pub resume: bool,
+    /// Which frames this run renders.
+    pub shard: Shard,
+    /// Show a progress bar on stderr (only drawn when stderr is a terminal).
+    pub progress: bool,
+    /// Rayon threads (0 = all cores).
+    pub threads: usize,
+}
+
+/// What happened to one frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrameStatus {
+    /// Rendered and written by this run.
+    Written,
+    /// Already present and valid (resume, or another shard).
+    Present,
+    /// The sun is below the horizon: outside the model, no file.
+    BelowHorizon,
+    /// Another shard's frame that is not in the folder (yet).
+    Missing,
+}
+
+impl FrameStatus {
+    /// The manifest's word for it.
+    pub fn name(self) -> &'static str {
+        match self {
+            FrameStatus::Written => "written",
+            FrameStatus::Present => "present",
+            FrameStatus::BelowHorizon => "below_horizon",
+            FrameStatus::Missing => "missing",
+        }
+    }
+}
+
+/// The outcome of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    /// Status per frame, in order.
+    pub statuses: Vec<FrameStatus>,
+    /// Wall time.
+    pub elapsed: Duration,
+    /// Where the manifest went.
+    pub manifest: PathBuf,
+}
+
+impl Summary {
+    /// How many frames have a status.
+    pub fn count(&self, status: FrameStatus) -> usize {
+        self.statuses.iter().filter(|&&s| s == status).count()
+    }
+}
+
+/// The `extras` of a frame: the dome's provenance plus its time and place
+/// (CONVENTIONS.md §5). An HDR bake adds its `hdr` entry to these afterwards.
+pub fn frame_extras(
+    sequence: &Sequence,
+    frame: &FrameTime,
+    sun: &solar::SolarPosition,
+    sky: &Preetham1999,
+    settings: &DomeSettings,
+) -> serde_json::Map<String, serde_json::Value> {
+    let mut m = generate::provenance(sky, settings);
+    let o = sequence.observer();
+    m.insert("time_utc".into(), frame.utc.to_iso8601().into());
+    m.insert("time_local".into(), frame.local.clone().into());
+    m.insert("latitude_deg".into(), o.latitude_deg().into());
+    m.insert("longitude_deg".into(), o.longitude_deg().into());
+    m.insert("elevation_m".into(), o.elevation_m().into());
+    m.insert("frame".into(), frame.index.into());
+    m.insert(
+        "sun_zenith_no_refraction_deg".into(),
+        sun.zenith_no_refraction_deg.into(),
+    );
+    m
+}
+
+/// The Preetham sky of a frame, or None when the sun is below the horizon. SPA's
+/// refraction formula gives −3e-5° right at the zenith; that is taken as 0.
+pub fn frame_sky(
+    turbidity: f64,
+    sun: &solar::SolarPosition,
+) -> Result<Option<Preetham1999>, ParameterError> {
+    if sun.zenith_deg > 90.0 {
+        return Ok(None);
+    }
+    Preetham1999::new(
+        turbidity,
+        sun_from_degrees(sun.zenith_deg.max(0.0), sun.azimuth_deg),
+    )
+    .map(Some)
+}
+
+/// Whether `path` holds a complete dome of this frame: it parses as glTF, its mesh
+/// extras equal `extras` exactly (apart from the `hdr` entry an HDR bake adds), and its
+/// POSITION count is the mesh's. Needs no bake.
+fn is_valid_frame(
+    path: &Path,
+    extras: &serde_json::Map<String, serde_json::Value>,
+    vertices: usize,
+) -> bool {
+    let Ok(bytes) = std::fs::read(path) else {
+        return false;
+    };
+    let Ok(doc) = gltf::Gltf::from_slice(&bytes) else {
+        return false;
+    };
+    let Some(mesh) = doc.meshes().next() else {
+        return false;
+    };
+    let found: Option<serde_json::Value> = mesh
+        .extras()
+        .as_ref()
+        .and_then(|r| serde_json::from_str(r.get()).ok());
+    let found = found.map(|mut v| {
+        if let Some(o) = v.as_object_mut() {
+            o.remove("hdr");
+        }
+        v
+    });
+    let count = mesh
+        .primitives()
+        .next()
+        .and_then(|p| p.get(&gltf::Semantic::Positions))
+        .map(|a| a.count());
+    found == Some(serde_json::Value::Object(extras.clone())) && count == Some(vertices)
+}
+
+/// Renders (this shard of) a sequence into `options.out_dir` and writes the manifest.
+pub fn run(
+    sequence: &Sequence,
+    turbidity: f64,
+    settings: &DomeSettings,
+    options: &RunOptions,
+) -> Result<Summary, Error> {
+    let started = Instant::now();
+    settings.check()?;
+    if !options.out_dir.is_dir() {
+        return Err(Error::OutputPath {
+            path: options.out_dir.clone(),
+            why: "is not an existing folder".into(),
+        });
+    }
+    let manifest_path = options.out_dir.join("manifest.json");
+    check_output_path(&manifest_path)?;
+    // Every frame's sky is checked before any work (a turbidity out of range fails here).
+    Preetham1999::new(turbidity, sun_from_degrees(45.0, 0.0))?;
+
+    let mesh = DomeMesh::new(settings.dome);
+    let suns: Vec<solar::SolarPosition> = sequence
+        .frames()
+        .iter()
+        .map(|f| sequence.sun_at(f))
+        .collect();
+    let bar = if options.progress && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        let owned = sequence
+            .frames()
+            .iter()
+            .filter(|f| options.shard.owns(f.index))
+            .count();
+        let bar = indicatif::ProgressBar::new(owned as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} frames, {per_sec}, eta {eta}",
+            )
+            .expect("static template"),
+        );
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+
+    let render = |frame: &FrameTime| -> Result<FrameStatus, Error> {
+        let sun = &suns[frame.index];
+        let path = options.out_dir.join(sequence.file_name(frame));
+        let Some(sky) = frame_sky(turbidity, sun)? else {
+            return Ok(FrameStatus::BelowHorizon);
+        };
+        if !options.shard.owns(frame.index) {
+            return Ok(FrameStatus::Missing); // settled by the scan below
+        }
+        let mut extras = frame_extras(sequence, frame, sun, &sky, settings);
+        if options.resume && is_valid_frame(&path, &extras, mesh.vertex_count()) {
+            bar.inc(1);
+            return Ok(FrameStatus::Present);
+        }
+        let baked = generate::bake(&sky, &mesh, settings)?;
+        if let Some(hdr) = generate::provenance_of(&sky, settings, &baked).remove("hdr") {
+            extras.insert("hdr".into(), hdr);
+        }
+        let content = generate::content(&mesh, &baked, settings, &extras);
+        let bytes = glb::encode(&content).map_err(Error::Encode)?;
+        let staged = StagedFile::write_with(&path, &bytes, false)?;
+        glb::verify(&staged.read_back()?, &content).map_err(|why| Error::Verification {
+            path: path.clone(),
+            why,
+        })?;
+        staged.commit()?;
+        bar.inc(1);
+        Ok(FrameStatus::Written)
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()
+        .map_err(|e| Error::Encode(format!("thread pool: {e}")))?;
+    let mut statuses: Vec<FrameStatus> = pool.install(|| {
+        sequence
+            .frames()
+            .par_iter()
+            .map(render)
+            .collect::<Result<Vec<_>, Error>>()
+    })?;
+    bar.finish_and_clear();
+
+    // Frames of other shards: present if a valid file is there already.
+    for (frame, status) in sequence.frames().iter().zip(statuses.iter_mut()) {
+        if *status == FrameStatus::Missing {
+            let path = options.out_dir.join(sequence.file_name(frame));
+            if path.exists() {
+                let sun = &suns[frame.index];
+                let sky = frame_sky(turbidity, sun)?.expect("not below the horizon");
+                let extras = frame_extras(sequence, frame, sun, &sky, settings);
+                if is_valid_frame(&path, &extras, mesh.vertex_count()) {
+                    *status = FrameStatus::Present;
+                }
+            }
+        }
+    }
+
+    let manifest = manifest_json(sequence, turbidity, settings, &suns, &statuses);
+    let text = serde_json::to_string_pretty(&manifest).expect("JSON values serialise");
+    StagedFile::write(&manifest_path, text.as_bytes())?.commit()?;
+    Ok(Summary {
+        statuses,
+        elapsed: started.elapsed(),
+        manifest: manifest_path,
+    })
+}
+
+/// The manifest: the sequence's inputs and, per frame, file, times, sun and status.
+pub fn manifest_json(
+    sequence: &Sequence,
+    turbidity: f64,
+    settings: &DomeSettings,
+    suns: &[solar::SolarPosition],
+    statuses: &[FrameStatus],
+) -> serde_json::Value {
+    let frames: Vec<serde_json::Value> = sequence
+        .frames()
+        .iter()
+        .zip(suns)
+        .zip(statuses)
+        .map(|((f, sun), status)| {
+            let file = match status {
+                FrameStatus::Written | FrameStatus::Present => {
+                    serde_json::Value::from(sequence.file_name(f))
+                }
+                _ => serde_json::Value::Null,
+            };
+            serde_json::json!({
+                "index": f.index,
+                "file": file,
+                "time_utc": f.utc.to_iso8601(),
+                "time_local": f.local,
+                "sun_zenith_deg": sun.zenith_deg,
+                "sun_azimuth_deg": sun.azimuth_deg,
+                "sun_zenith_no_refraction_deg": sun.zenith_no_refraction_deg,
+                "status": status.name(),
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "generator": glb::generator(),
+        "model": "preetham1999",
+        "below_horizon": "frames whose apparent sun zenith exceeds 90 degrees are outside the Preetham model and are not written (file null)",
+        "sequence": sequence.description,
+        "turbidity": turbidity,
+        "dome": {
+            "segments": settings.dome.segments(),
+            "rings": settings.dome.rings(),
+            "radius_m": settings.dome.radius_m(),
+            "texture": settings.texture.map(|t| format!("{}x{}", t.width(), t.height())),
+            "tonemap": settings.tonemap.name(),
+            "exposure_ev": settings.exposure_ev,
+        },
+        "frame_count": frames.len(),
+        "frames": frames,
+    })
+}

@@ -1,0 +1,55 @@
+//! Real clients: the Khronos glTF-Validator, three.js (Node and headless Chromium),
+//! Blender (bpy) and OpenSceneGraph load a grid of domegen's outputs
+//! (`.ci/clients.sh run`, see `clients/README.md`).
+//!
+//! The clients are installed by `bash .ci/clients.sh install` (CI does this first).
+//! Without them this test says loudly on the terminal that it was skipped; under CI
+//! (`CI=true`) a missing install is a failure.
+
+use std::io::Write;
+use std::path::Path;
+use std::process::Command;
+
+/// Writes past libtest's output capture, so a skip is seen even when the test passes.
+fn shout(msg: &str) {
+    let mut err = std::io::stderr();
+    let _ = writeln!(err, "\n{}\n{msg}\n{}\n", "!".repeat(78), "!".repeat(78));
+}
+
+#[test]
+fn real_clients_accept_every_output_or_say_they_were_skipped() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let installed = root.join("clients/node_modules/gltf-validator").exists()
+        && root.join("clients/node_modules/three").exists();
+    if !installed {
+        let msg = "SKIPPED: real-client checks (glTF-Validator, three.js, Chromium, Blender, OpenSceneGraph): \
+                   clients are not installed. Run `bash .ci/clients.sh install`, then `cargo test --release`.";
+        if std::env::var("CI").as_deref() == Ok("true") {
+            panic!("{msg} (CI=true: the clients must be installed)");
+        }
+        shout(msg);
+        return;
+    }
+    let out = Command::new("bash")
+        .arg(root.join(".ci/clients.sh"))
+        .arg("run")
+        .arg(env!("CARGO_BIN_EXE_domegen"))
+        .current_dir(root)
+        .output()
+        .expect("run .ci/clients.sh");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let summary: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.starts_with("clients:") || l.contains("SKIPPED"))
+        .collect();
+    shout(&format!("real clients:\n{}", summary.join("\n")));
+    assert!(
+        out.status.success(),
+        "client checks failed:\n{stdout}\n{stderr}"
+    );
+    assert!(
+        summary.iter().any(|l| l.starts_with("clients:")),
+        "no summary line:\n{stdout}"
+    );
+}

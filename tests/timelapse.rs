@@ -1,0 +1,578 @@
+//! Time-lapse sequences end to end: sun positions against the SPA paper's example, a
+//! one-frame sequence against the single-dome command, the manifest, resume after a
+//! killed run, shards, polar night and bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const GOLDEN: [&str; 10] = [
+    "timelapse",
+    "--lat",
+    "39.742476",
+    "--lon",
+    "-105.1786",
+    "--elevation",
+    "1830",
+    "--date",
+    "2003-10-17",
+    "--utc-offset",
+];
+
+fn domegen(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_domegen"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+fn golden(extra: &[&str], dir: &Path) -> Output {
+    let mut args: Vec<&str> = GOLDEN.to_vec();
+    args.push("-07:00");
+    args.extend_from_slice(extra);
+    let out = domegen(&args, dir);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+fn manifest(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap()
+}
+
+fn frames(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "glb"))
+        .collect();
+    v.sort();
+    v
+}
+
+/// The SPA paper's example instant (2003-10-17 12:30:30 at UTC−7, Golden, CO): our
+/// frame's geometric zenith and compass azimuth against the paper's e0 and Φ (the
+/// apparent zenith differs by the refraction of a standard rather than the paper's
+/// 820 mbar / 11 °C atmosphere, ≈ 0.02°).
+#[test]
+fn frame_sun_matches_the_spa_papers_example() {
+    let dir = tempfile::tempdir().unwrap();
+    golden(
+        &[
+            "--start",
+            "12:30:30",
+            "--end",
+            "12:30:30",
+            "--out-dir",
+            "seq",
+        ],
+        dir.path(),
+    );
+    let m = manifest(&dir.path().join("seq"));
+    let f = &m["frames"][0];
+    assert_eq!(f["time_utc"], "2003-10-17T19:30:30Z");
+    assert_eq!(f["time_local"], "2003-10-17T12:30:30-07:00");
+    let geometric = f["sun_zenith_no_refraction_deg"].as_f64().unwrap();
+    let azimuth = f["sun_azimuth_deg"].as_f64().unwrap();
+    let apparent = f["sun_zenith_deg"].as_f64().unwrap();
+    assert!(
+        (geometric - (90.0 - 39.872046)).abs() < 1e-3,
+        "geometric zenith {geometric}"
+    );
+    assert!((azimuth - 194.34024).abs() < 1e-3, "azimuth {azimuth}");
+    assert!(
+        (apparent - 50.11162).abs() < 0.05 && apparent < geometric,
+        "apparent zenith {apparent}"
+    );
+}
+
+/// A one-frame sequence equals the single-dome command for the same sun, byte for byte
+/// in the binary chunk, and in the JSON apart from the frame's time and place.
+#[test]
+fn one_frame_sequence_equals_the_single_dome() {
+    let dir = tempfile::tempdir().unwrap();
+    golden(
+        &[
+            "--start",
+            "15:00",
+            "--end",
+            "15:00",
+            "--segments",
+            "48",
+            "--out-dir",
+            "seq",
+        ],
+        dir.path(),
+    );
+    let m = manifest(&dir.path().join("seq"));
+    let f = &m["frames"][0];
+    let sun = format!(
+        "{},{}",
+        f["sun_zenith_deg"].as_f64().unwrap(),
+        f["sun_azimuth_deg"].as_f64().unwrap()
+    );
+    let out = domegen(
+        &["--segments", "48", "--sun", &sun, "single.glb"],
+        dir.path(),
+    );
+    assert!(out.status.success());
+    let a = std::fs::read(dir.path().join("seq").join(f["file"].as_str().unwrap())).unwrap();
+    let b = std::fs::read(dir.path().join("single.glb")).unwrap();
+    let chunks = |g: &[u8]| {
+        let json_len = u32::from_le_bytes(g[12..16].try_into().unwrap()) as usize;
+        let json: serde_json::Value = serde_json::from_slice(&g[20..20 + json_len]).unwrap();
+        (json, g[20 + json_len..].to_vec())
+    };
+    let (mut ja, ba) = chunks(&a);
+    let (jb, bb) = chunks(&b);
+    assert_eq!(ba, bb, "binary chunks differ");
+    let extras = ja["meshes"][0]["extras"].as_object_mut().unwrap();
+    for k in [
+        "time_utc",
+        "time_local",
+        "latitude_deg",
+        "longitude_deg",
+        "elevation_m",
+        "frame",
+        "sun_zenith_no_refraction_deg",
+    ] {
+        assert!(extras.remove(k).is_some(), "frame extras lack {k}");
+    }
+    assert_eq!(ja, jb, "JSON differs beyond the frame's time and place");
+}
+
+#[test]
+fn manifest_lists_every_frame_with_times_sun_and_status() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = golden(
+        &[
+            "--start",
+            "05:00",
+            "--end",
+            "20:00",
+            "--step",
+            "30m",
+            "--out-dir",
+            "seq",
+        ],
+        dir.path(),
+    );
+    let line = String::from_utf8_lossy(&out.stdout);
+    assert!(line.starts_with("wrote "), "{line}");
+    let seq = dir.path().join("seq");
+    let m = manifest(&seq);
+    assert_eq!(m["frame_count"], 31);
+    assert_eq!(m["model"], "preetham1999");
+    assert_eq!(m["sequence"]["utc_offset"], "-07:00");
+    let list = m["frames"].as_array().unwrap();
+    assert_eq!(list.len(), 31);
+    let mut written = 0;
+    for (i, f) in list.iter().enumerate() {
+        assert_eq!(f["index"], i);
+        let zenith = f["sun_zenith_deg"].as_f64().unwrap();
+        let az = f["sun_azimuth_deg"].as_f64().unwrap();
+        assert!((0.0..360.0).contains(&az));
+        match f["status"].as_str().unwrap() {
+            "written" => {
+                assert!(zenith <= 90.0);
+                let name = f["file"].as_str().unwrap();
+                assert_eq!(name, format!("frame-{i:04}.glb"));
+                let (doc, _, _) = gltf::import(seq.join(name)).unwrap();
+                let ex: serde_json::Value = serde_json::from_str(
+                    doc.meshes()
+                        .next()
+                        .unwrap()
+                        .extras()
+                        .as_ref()
+                        .unwrap()
+                        .get(),
+                )
+                .unwrap();
+                assert_eq!(ex["time_utc"], f["time_utc"]);
+                assert_eq!(ex["latitude_deg"], 39.742476);
+                assert_eq!(ex["longitude_deg"], -105.1786);
+                let recorded = ex["sun_zenith_deg"].as_f64().unwrap();
+                assert!(
+                    (recorded - zenith).abs() < 1e-12,
+                    "frame {i}: {recorded} vs {zenith}"
+                );
+                written += 1;
+            }
+            "below_horizon" => {
+                assert!(zenith > 90.0);
+                assert!(f["file"].is_null());
+            }
+            other => panic!("status {other}"),
+        }
+    }
+    // 05:00 and 05:30 MST in October are before sunrise (≈ 07:14), 19:30 and 20:00 after sunset.
+    assert_eq!(list[0]["status"], "below_horizon");
+    assert_eq!(list[14]["status"], "written"); // 12:00
+    assert_eq!(list[30]["status"], "below_horizon");
+    assert_eq!(frames(&seq).len(), written);
+    // Local time is UTC − 7 h.
+    assert_eq!(list[0]["time_local"], "2003-10-17T05:00:00-07:00");
+    assert_eq!(list[0]["time_utc"], "2003-10-17T12:00:00Z");
+}
+
+/// Kill a long run with SIGKILL: every frame file left is complete and valid; a
+/// resumed run keeps them untouched and completes the sequence.
+#[test]
+fn resume_after_a_killed_run_loses_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let seq = dir.path().join("seq");
+    std::fs::create_dir(&seq).unwrap();
+    let mut args: Vec<&str> = GOLDEN.to_vec();
+    args.extend([
+        "-07:00",
+        "--step",
+        "1m",
+        "--texture",
+        "256x64",
+        "--jobs",
+        "1",
+        "--out-dir",
+        "seq",
+    ]);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_domegen"))
+        .args(&args)
+        .current_dir(dir.path())
+        .spawn()
+        .unwrap();
+    // Wait until some frames exist, then kill.
+    let t0 = std::time::Instant::now();
+    while frames(&seq).len() < 20 && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    let status = child.wait().unwrap();
+    let survivors = frames(&seq);
+    assert!(!survivors.is_empty());
+    assert!(!status.success() || !seq.join("manifest.json").exists() || survivors.len() >= 20);
+    let mut before = Vec::new();
+    for f in &survivors {
+        gltf::import(f)
+            .unwrap_or_else(|e| panic!("{} is not a valid glTF after the kill: {e}", f.display()));
+        before.push((f.clone(), std::fs::metadata(f).unwrap().modified().unwrap()));
+    }
+    args.push("--resume");
+    let out = domegen(&args, dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let m = manifest(&seq);
+    let kept = m["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|f| f["status"] == "present")
+        .count();
+    let written = m["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|f| f["status"] == "written")
+        .count();
+    let dark = m["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|f| f["status"] == "below_horizon")
+        .count();
+    assert_eq!(kept, survivors.len(), "every surviving frame was kept");
+    assert_eq!(kept + written + dark, 1440);
+    for (f, t) in before {
+        assert_eq!(
+            std::fs::metadata(&f).unwrap().modified().unwrap(),
+            t,
+            "{} was rewritten",
+            f.display()
+        );
+    }
+    assert_eq!(frames(&seq).len(), kept + written);
+}
+
+#[test]
+fn shards_cover_every_frame_exactly_once_and_merge() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = [
+        "--start",
+        "06:00",
+        "--end",
+        "19:00",
+        "--step",
+        "20m",
+        "--segments",
+        "16",
+    ];
+    let mut owners = std::collections::HashMap::new();
+    for k in 0..3 {
+        let shard = format!("{k}/3");
+        let folder = format!("part{k}");
+        let mut a = base.to_vec();
+        a.extend(["--shard", &shard, "--out-dir", &folder]);
+        golden(&a, dir.path());
+        let m = manifest(&dir.path().join(&folder));
+        for f in m["frames"].as_array().unwrap() {
+            let i = f["index"].as_u64().unwrap();
+            match f["status"].as_str().unwrap() {
+                "written" => {
+                    assert_eq!(i % 3, k, "shard {k} wrote frame {i}");
+                    assert!(owners.insert(i, k).is_none(), "frame {i} written twice");
+                }
+                "missing" | "below_horizon" => {}
+                s => panic!("{s}"),
+            }
+        }
+    }
+    // Merge the folders into one and let a resume run write the complete manifest.
+    let merged = dir.path().join("merged");
+    std::fs::create_dir(&merged).unwrap();
+    for k in 0..3 {
+        for f in frames(&dir.path().join(format!("part{k}"))) {
+            std::fs::copy(&f, merged.join(f.file_name().unwrap())).unwrap();
+        }
+    }
+    let mut a = base.to_vec();
+    a.extend(["--resume", "--out-dir", "merged"]);
+    let out = golden(&a, dir.path());
+    assert!(
+        String::from_utf8_lossy(&out.stdout).starts_with("wrote 0 of 40 frames"),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let m = manifest(&merged);
+    let all = m["frames"].as_array().unwrap();
+    assert_eq!(all.len(), 40);
+    let present = all.iter().filter(|f| f["status"] == "present").count();
+    assert_eq!(present, owners.len());
+    assert!(all
+        .iter()
+        .all(|f| f["status"] == "present" || f["status"] == "below_horizon"));
+}
+
+#[test]
+fn polar_night_gives_an_empty_valid_sequence() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = domegen(
+        &[
+            "timelapse",
+            "--lat",
+            "78.22",
+            "--lon",
+            "15.65",
+            "--date",
+            "2024-12-21",
+            "--utc-offset",
+            "+01:00",
+            "--step",
+            "1h",
+            "--out-dir",
+            "night",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let m = manifest(&dir.path().join("night"));
+    assert_eq!(m["frame_count"], 24);
+    assert!(m["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|f| f["status"] == "below_horizon" && f["file"].is_null()));
+    assert!(frames(&dir.path().join("night")).is_empty());
+    // Polar day: every frame written.
+    let out = domegen(
+        &[
+            "timelapse",
+            "--lat",
+            "78.22",
+            "--lon",
+            "15.65",
+            "--date",
+            "2024-06-21",
+            "--utc-offset",
+            "+02:00",
+            "--step",
+            "2h",
+            "--segments",
+            "8",
+            "--out-dir",
+            "day",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success());
+    assert_eq!(frames(&dir.path().join("day")).len(), 12);
+}
+
+#[test]
+fn bad_timelapse_input_exits_2_and_names_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &[
+                "--lat",
+                "95",
+                "--lon",
+                "0",
+                "--date",
+                "2024-01-01",
+                "--utc-offset",
+                "Z",
+            ],
+            "--lat",
+        ),
+        (
+            &[
+                "--lat",
+                "0",
+                "--lon",
+                "200",
+                "--date",
+                "2024-01-01",
+                "--utc-offset",
+                "Z",
+            ],
+            "--lon",
+        ),
+        (
+            &[
+                "--lat",
+                "0",
+                "--lon",
+                "0",
+                "--date",
+                "2024-13-01",
+                "--utc-offset",
+                "Z",
+            ],
+            "--date",
+        ),
+        (
+            &[
+                "--lat",
+                "0",
+                "--lon",
+                "0",
+                "--date",
+                "2024-01-01",
+                "--utc-offset",
+                "+25:00",
+            ],
+            "--utc-offset",
+        ),
+        (
+            &[
+                "--lat",
+                "0",
+                "--lon",
+                "0",
+                "--date",
+                "2024-01-01",
+                "--utc-offset",
+                "Z",
+                "--step",
+                "0",
+            ],
+            "--step",
+        ),
+        (
+            &[
+                "--lat",
+                "0",
+                "--lon",
+                "0",
+                "--date",
+                "2024-01-01",
+                "--utc-offset",
+                "Z",
+                "--step",
+                "abc",
+            ],
+            "--step",
+        ),
+        (
+            &[
+                "--lat",
+                "0",
+                "--lon",
+                "0",
+                "--date",
+                "2024-01-01",
+                "--utc-offset",
+                "Z",
+                "--start",
+                "25:00",
+            ],
+            "--start",
+        ),
+        (
+            &[
+                "--lat",
+                "0",
+                "--lon",
+                "0",
+                "--date",
+                "2024-01-01",
+                "--utc-offset",
+                "Z",
+                "--shard",
+                "3/3",
+            ],
+            "--shard",
+        ),
+        (
+            &[
+                "--lat",
+                "0",
+                "--lon",
+                "0",
+                "--date",
+                "2024-01-01",
+                "--utc-offset",
+                "Z",
+                "--turbidity",
+                "12",
+            ],
+            "--turbidity",
+        ),
+        (
+            &["--lat", "0", "--lon", "0", "--date", "2024-01-01"],
+            "--utc-offset",
+        ),
+        (
+            &[
+                "--lat",
+                "0",
+                "--lon",
+                "0",
+                "--date",
+                "2024-01-01",
+                "--utc-offset",
+                "Z",
+                "--out-dir",
+                "no/such/dir",
+            ],
+            "--out-dir",
+        ),
+    ];
+    for (args, needle) in cases {
+        let mut a = vec!["timelapse"];
+        a.extend_from_slice(args);
+        let out = domegen(&a, dir.path());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{a:?}: {err}");
+        assert!(err.contains(needle), "{a:?}: {err}");
+    }
+    assert!(!dir.path().join("out").exists());
+}
