@@ -127,5 +127,52 @@ fn bench_dome(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_eval, bench_texture, bench_dome);
+/// A whole day at 1-minute steps (1440 frames; Golden, CO, at the June solstice), on one
+/// core and on all cores: the time-lapse speed target and the parallel speed-up.
+fn bench_timelapse(c: &mut Criterion) {
+    use domegen::solar::Observer;
+    use domegen::timelapse::{run, RunOptions, Sequence, Shard};
+    let observer = Observer::with_standard_atmosphere(39.742476, -105.1786, 1830.0).unwrap();
+    let sequence = Sequence::new(observer, "2003-06-21", "00:00", "23:59", 60.0, -420).unwrap();
+    assert_eq!(sequence.frames().len(), 1440);
+    let mut g = c.benchmark_group("timelapse_day_1440_frames");
+    g.sample_size(10);
+    for (name, texture) in [
+        ("vertex_colours_64", None),
+        ("texture_512x128", Some(TextureSpec::new(512, 128).unwrap())),
+    ] {
+        let settings = DomeSettings {
+            dome: DomeSpec::new(64, None, 500.0, texture.is_some()).unwrap(),
+            texture,
+            colour_encoding: Default::default(),
+            tonemap: Tonemap::Seed,
+            exposure_ev: 0.0,
+            precision: Default::default(),
+        };
+        for threads in [1usize, 2] {
+            let dir = tempfile::tempdir().unwrap();
+            let options = RunOptions {
+                out_dir: dir.path().to_path_buf(),
+                resume: false,
+                shard: Shard::default(),
+                progress: false,
+                threads,
+            };
+            let summary = run(&sequence, 3.0, &settings, &options).unwrap();
+            assert_eq!(summary.statuses.len(), 1440);
+            g.bench_function(format!("{name}_threads_{threads}"), |bench| {
+                bench.iter(|| run(&sequence, 3.0, &settings, &options).unwrap())
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    bench_eval,
+    bench_texture,
+    bench_dome,
+    bench_timelapse
+);
 criterion_main!(benches);
