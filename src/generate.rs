@@ -241,6 +241,7 @@ pub fn content<'a>(
             hdr_strength: baked.hdr_strength,
         }),
         extras,
+        terrain: None,
     }
 }
 

@@ -36,6 +36,28 @@ pub struct DomeContent<'a> {
     pub texture: Option<TextureContent<'a>>,
     /// The mesh's `extras`: the inputs that made it (CONVENTIONS.md §5).
     pub extras: &'a serde_json::Map<String, serde_json::Value>,
+    /// A terrain under the dome: its own node and mesh (none by default).
+    pub terrain: Option<TerrainContent<'a>>,
+}
+
+/// A terrain mesh with baked linear colours (lighting and aerial perspective included),
+/// written as its own node `terrain` with an unlit material.
+#[derive(Debug, Clone, Copy)]
+pub struct TerrainContent<'a> {
+    /// Positions in metres (glTF frame).
+    pub positions: &'a [[f32; 3]],
+    /// Upward unit normals.
+    pub normals: &'a [[f32; 3]],
+    /// Linear COLOR_0 in [0, 1].
+    pub colours: &'a [[f32; 3]],
+    /// Triangle list, counter-clockwise seen from above.
+    pub indices: &'a [u32],
+    /// Exact f32 bounds of `positions`.
+    pub min: [f32; 3],
+    /// Exact f32 bounds of `positions`.
+    pub max: [f32; 3],
+    /// The terrain mesh's `extras`: its inputs.
+    pub extras: &'a serde_json::Map<String, serde_json::Value>,
 }
 
 /// An embedded texture: its PNG bytes and the pixels they must decode to.
@@ -213,6 +235,42 @@ pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
         accessor(v, mesh.indices.len(), index_type, T::Scalar, false, None),
         &mut accessors,
     );
+    let terrain_primitive = content.terrain.map(|t| {
+        let n = t.positions.len();
+        let mut attributes = BTreeMap::new();
+        let v = bin.push(&f32_bytes(t.positions), Some(Target::ArrayBuffer), None);
+        let a = add(
+            accessor(v, n, C::F32, T::Vec3, false, Some((t.min, t.max))),
+            &mut accessors,
+        );
+        attributes.insert(Valid(json::mesh::Semantic::Positions), a);
+        let v = bin.push(&f32_bytes(t.normals), Some(Target::ArrayBuffer), None);
+        let a = add(accessor(v, n, C::F32, T::Vec3, false, None), &mut accessors);
+        attributes.insert(Valid(json::mesh::Semantic::Normals), a);
+        let v = bin.push(&f32_bytes(t.colours), Some(Target::ArrayBuffer), None);
+        let a = add(accessor(v, n, C::F32, T::Vec3, false, None), &mut accessors);
+        attributes.insert(Valid(json::mesh::Semantic::Colors(0)), a);
+        let (bytes, ty): (Vec<u8>, _) = if n <= 65_535 {
+            (
+                t.indices
+                    .iter()
+                    .flat_map(|&i| (i as u16).to_le_bytes())
+                    .collect(),
+                C::U16,
+            )
+        } else {
+            (
+                t.indices.iter().flat_map(|&i| i.to_le_bytes()).collect(),
+                C::U32,
+            )
+        };
+        let v = bin.push(&bytes, Some(Target::ElementArrayBuffer), None);
+        let idx = add(
+            accessor(v, t.indices.len(), ty, T::Scalar, false, None),
+            &mut accessors,
+        );
+        (attributes, idx)
+    });
 
     let mut root = json::Root {
         asset: json::Asset {
@@ -261,7 +319,7 @@ pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
         None
     };
     let hdr_strength = content.texture.and_then(|t| t.hdr_strength);
-    let material = match hdr_strength {
+    let dome_material = match hdr_strength {
         None => material(
             "sky_unlit",
             [1.0; 4],
@@ -299,7 +357,7 @@ pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
     } else {
         vec![UNLIT.to_string()]
     };
-    let material = root.push(material);
+    let dome_material = root.push(dome_material);
     root.accessors = accessors;
     while bin.data.len() % 4 != 0 {
         bin.data.push(0);
@@ -322,7 +380,7 @@ pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
             extensions: None,
             extras: Default::default(),
             indices: Some(indices),
-            material: Some(material),
+            material: Some(dome_material),
             mode: Valid(json::mesh::Mode::Triangles),
             targets: None,
         }],
@@ -333,11 +391,41 @@ pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
         name: Some("sky_dome".into()),
         ..Default::default()
     });
+    let mut nodes = vec![node];
+    if let (Some((attributes, indices)), Some(t)) = (terrain_primitive, content.terrain) {
+        let mut ext = json::extensions::material::Material::default();
+        ext.unlit = Some(json::extensions::material::Unlit {});
+        let terrain_material = root.push(material("terrain_unlit", [1.0; 4], None, None, ext));
+        if !root.extensions_used.iter().any(|e| e == UNLIT) {
+            root.extensions_used.push(UNLIT.to_string());
+        }
+        let extras = serde_json::value::to_raw_value(t.extras).map_err(|e| e.to_string())?;
+        let terrain_mesh = root.push(json::Mesh {
+            extensions: None,
+            extras: Some(extras),
+            name: Some("terrain".into()),
+            primitives: vec![json::mesh::Primitive {
+                attributes,
+                extensions: None,
+                extras: Default::default(),
+                indices: Some(indices),
+                material: Some(terrain_material),
+                mode: Valid(json::mesh::Mode::Triangles),
+                targets: None,
+            }],
+            weights: None,
+        });
+        nodes.push(root.push(json::Node {
+            mesh: Some(terrain_mesh),
+            name: Some("terrain".into()),
+            ..Default::default()
+        }));
+    }
     let scene = root.push(json::Scene {
         extensions: None,
         extras: Default::default(),
         name: Some("domegen".into()),
-        nodes: vec![node],
+        nodes,
     });
     root.scene = Some(scene);
     let json_text = json::serialize::to_string(&root).map_err(|e| e.to_string())?;
@@ -410,12 +498,22 @@ pub fn verify(bytes: &[u8], content: &DomeContent<'_>) -> Result<(), String> {
         gltf::import_slice(bytes).map_err(|e| format!("gltf import: {e}"))?;
     let mesh = content.mesh;
     let n = mesh.vertex_count();
-    if doc.scenes().count() != 1 || doc.nodes().count() != 1 || doc.meshes().count() != 1 {
-        return Err("expected one scene, one node and one mesh".into());
+    let want_nodes = 1 + content.terrain.is_some() as usize;
+    if doc.scenes().count() != 1
+        || doc.nodes().count() != want_nodes
+        || doc.meshes().count() != want_nodes
+    {
+        return Err(format!(
+            "expected one scene and {want_nodes} node(s) and mesh(es)"
+        ));
     }
-    let node = doc.nodes().next().expect("one node");
-    if node.transform().decomposed() != ([0.0; 3], [0.0, 0.0, 0.0, 1.0], [1.0; 3]) {
-        return Err("the node has a transform".into());
+    for node in doc.nodes() {
+        if node.transform().decomposed() != ([0.0; 3], [0.0, 0.0, 0.0, 1.0], [1.0; 3]) {
+            return Err("a node has a transform".into());
+        }
+    }
+    if let Some(t) = &content.terrain {
+        verify_terrain(&doc, &buffers, t)?;
     }
     let gmesh = doc.meshes().next().expect("one mesh");
     let extras: serde_json::Value = gmesh
@@ -580,6 +678,68 @@ pub fn verify(bytes: &[u8], content: &DomeContent<'_>) -> Result<(), String> {
             }
         }
         (None, None) => return Err("nothing to verify the colours against".into()),
+    }
+    Ok(())
+}
+
+/// Checks the terrain mesh read back: positions, normals, COLOR_0 exact, indices, and
+/// every triangle counter-clockwise seen from above (normal with y > 0).
+fn verify_terrain(
+    doc: &gltf::Document,
+    buffers: &[gltf::buffer::Data],
+    t: &TerrainContent<'_>,
+) -> Result<(), String> {
+    let mesh = doc.meshes().nth(1).ok_or("no terrain mesh")?;
+    let extras: serde_json::Value = mesh
+        .extras()
+        .as_ref()
+        .map(|raw| serde_json::from_str(raw.get()))
+        .transpose()
+        .map_err(|e| format!("terrain extras: {e}"))?
+        .ok_or("terrain has no extras")?;
+    if extras != serde_json::Value::Object(t.extras.clone()) {
+        return Err("terrain extras differ".into());
+    }
+    let prim = mesh.primitives().next().ok_or("terrain has no primitive")?;
+    if !prim.material().unlit() {
+        return Err("terrain material is not unlit".into());
+    }
+    let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+    let positions: Vec<[f32; 3]> = reader
+        .read_positions()
+        .ok_or("terrain has no POSITION")?
+        .collect();
+    if positions != t.positions {
+        return Err("terrain POSITION differs".into());
+    }
+    let normals: Vec<[f32; 3]> = reader
+        .read_normals()
+        .ok_or("terrain has no NORMAL")?
+        .collect();
+    if normals != t.normals {
+        return Err("terrain NORMAL differs".into());
+    }
+    let colours: Vec<[f32; 3]> = match reader.read_colors(0).ok_or("terrain has no COLOR_0")? {
+        gltf::mesh::util::ReadColors::RgbF32(it) => it.collect(),
+        _ => return Err("terrain COLOR_0 is not float RGB".into()),
+    };
+    if colours != t.colours {
+        return Err("terrain COLOR_0 differs".into());
+    }
+    let indices: Vec<u32> = reader
+        .read_indices()
+        .ok_or("terrain has no indices")?
+        .into_u32()
+        .collect();
+    if indices != t.indices {
+        return Err("terrain indices differ".into());
+    }
+    let p = |i: u32| glam::DVec3::from_array(positions[i as usize].map(f64::from));
+    for (k, tri) in indices.chunks_exact(3).enumerate() {
+        let normal = (p(tri[1]) - p(tri[0])).cross(p(tri[2]) - p(tri[0]));
+        if !(normal.y > 0.0) {
+            return Err(format!("terrain triangle {k} does not face up"));
+        }
     }
     Ok(())
 }
