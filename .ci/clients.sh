@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Real-client checks of domegen's output (issue 6): Khronos glTF-Validator, three.js under
-# Node, three.js in headless Chromium, Blender (PyPI bpy) and OpenSceneGraph.
+# Real-client checks of domegen's output (issues 6 and 8): Khronos glTF-Validator, three.js
+# under Node (GLTFLoader; HDRLoader/EXRLoader for the environment maps), three.js in headless
+# Chromium, Blender (PyPI bpy) and OpenSceneGraph.
 #
 #   bash .ci/clients.sh install            install what the checks need (clean Debian machine)
 #   bash .ci/clients.sh run [DOMEGEN]      generate the grid of outputs and run every check
@@ -88,15 +89,16 @@ do_run() {
   banner "generate the grid of outputs with $D"
   t0=$(now)
   rm -rf "$OUT"
-  mkdir -p "$OUT/glb" "$OUT/osgt"
+  mkdir -p "$OUT/glb" "$OUT/osgt" "$OUT/env"
   local has_osgt=0
   if "$D" --help 2>&1 | grep -q -- --osgt; then has_osgt=1; fi
-  local gen_fail=0 count=0 osgt_count=0
+  local gen_fail=0 count=0 osgt_count=0 env_count=0 GEN_OSGT=1
   # gen NAME ARGS... : one domegen run; untextured runs also write NAME.osgt when supported
+  # (and GEN_OSGT=1)
   gen() {
     local name="$1"; shift
     local extra=()
-    if [ $has_osgt = 1 ] && [[ " $* " != *" --texture "* ]]; then extra=(--osgt "$OUT/osgt/$name.osgt"); fi
+    if [ $has_osgt = 1 ] && [ $GEN_OSGT = 1 ] && [[ " $* " != *" --texture "* ]]; then extra=(--osgt "$OUT/osgt/$name.osgt"); fi
     if "$D" "$@" "${extra[@]}" "$OUT/glb/$name.glb" >"$OUT/glb/$name.log" 2>&1 && [ -s "$OUT/glb/$name.glb" ]; then
       count=$((count + 1)); [ ${#extra[@]} -gt 0 ] && osgt_count=$((osgt_count + 1))
     else
@@ -123,16 +125,52 @@ do_run() {
   # Domain corners together.
   gen "seg512-128_T10_sun90-270_unorm16" --segments 512 --rings 128 --turbidity 10 --sun 90,270 --color-format unorm16
   gen "seg3-1_T1.7_sun0-0_tex256x64" --segments 3 --rings 1 --turbidity 1.7 --sun 0,0 --texture 256x64
+  # Issue 8. HDR domes (--tonemap none: emissive texture x KHR_materials_emissive_strength): two
+  # suns x exposure 0 / -2 x texture 256x64 / 512x128, a hazy low sun, and -6 EV (unsaturated on
+  # screen, for the browser).
+  gen "hdr_sun45-180_ev0_tex512x128" --tonemap none --texture 512x128
+  gen "hdr_sun45-180_ev-2_tex256x64" --tonemap none --exposure -2 --texture 256x64
+  gen "hdr_sun60-90_ev0_tex256x64" --sun 60,90 --tonemap none --texture 256x64
+  gen "hdr_sun60-90_ev-2_tex512x128" --sun 60,90 --tonemap none --exposure -2 --texture 512x128
+  gen "hdr_sun80-90_T10_ev-2_tex256x64" --sun 80,90 --turbidity 10 --tonemap none --exposure -2 --texture 256x64
+  gen "hdr_sun45-180_ev-6_tex256x64" --tonemap none --exposure -6 --texture 256x64
+  # LDR tone maps with an exposure, vertex colours (+ .osgt) and textures.
+  gen "ldr_reinhard_ev1" --tonemap reinhard --exposure 1
+  gen "ldr_aces_ev-1_sun80-90_T10" --tonemap aces --exposure -1 --sun 80,90 --turbidity 10
+  gen "ldr_reinhard_ev-2_tex256x64" --tonemap reinhard --exposure -2 --texture 256x64
+  gen "ldr_aces_ev2_sun60-90_tex256x64" --tonemap aces --exposure 2 --sun 60,90 --texture 256x64
+  # Environment maps (each run also writes its .glb): .hdr and .exr, widths 256 and 1024, ground
+  # albedo 0 / 0.2 / 1, suns north / east / low and hazy; one pair differs only in exposure (and
+  # tone map, which the map must ignore). NAME.EXT.args records the arguments for env_check.
+  # genv NAME EXT ARGS...
+  genv() {
+    local name="$1" ext="$2"; shift 2
+    local before=$count
+    gen "$name" --env "$OUT/env/$name.$ext" "$@"
+    if [ $count -gt $before ] && [ -s "$OUT/env/$name.$ext" ]; then
+      echo "$*" >"$OUT/env/$name.$ext.args"; env_count=$((env_count + 1))
+    else
+      echo "FAIL generate $name: no environment map $OUT/env/$name.$ext"; gen_fail=1
+    fi
+  }
+  GEN_OSGT=0
+  genv "env_hdr_w256_sun60-0" hdr --env-width 256 --sun 60,0
+  genv "env_hdr_w1024_sun60-90_rho0.2" hdr --env-width 1024 --sun 60,90 --ground-albedo 0.2
+  genv "env_hdr_w256_sun80-90_T10_rho1" hdr --env-width 256 --sun 80,90 --turbidity 10 --ground-albedo 1
+  genv "env_exr_w256_sun60-90_rho0.2" exr --env-width 256 --sun 60,90 --ground-albedo 0.2
+  genv "env_exr_w256_sun60-90_rho0.2_ev-2_aces" exr --env-width 256 --sun 60,90 --ground-albedo 0.2 --exposure -2 --tonemap aces
+  genv "env_exr_w1024_sun60-0" exr --env-width 1024 --sun 60,0
+  GEN_OSGT=1
   local gen_time; gen_time=$(secs "$t0")
-  echo "generated $count .glb files ($osgt_count .osgt) in $gen_time s"
-  record generate "$([ $gen_fail = 0 ] && echo PASS || echo FAIL) ($count files)" "$gen_time"
+  echo "generated $count .glb files ($osgt_count .osgt, $env_count environment maps) in $gen_time s"
+  record generate "$([ $gen_fail = 0 ] && echo PASS || echo FAIL) ($count .glb, $env_count .hdr/.exr)" "$gen_time"
 
   banner "self-test: every check must reject deliberately broken files (clients/selftest.sh)"
   t0=$(now)
   local st_python="$BPY_VENV/bin/python"
   [ -x "$st_python" ] || st_python="$(find_python311 || echo python3)"
   bash "$CLIENTS/selftest.sh" "$st_python"; rc=$?
-  record selftest "$([ $rc = 0 ] && echo PASS || echo FAIL) (mock files: unaligned COLOR_0, outward faces, texture x COLOR_0, north on +Z)" "$(secs "$t0")"
+  record selftest "$([ $rc = 0 ] && echo PASS || echo FAIL) (mock files: unaligned COLOR_0, outward faces, texture x COLOR_0, north on +Z, HDR strength/unlit/specular, env north/flip/ground/units)" "$(secs "$t0")"
 
   banner "Khronos glTF-Validator"
   t0=$(now)
@@ -144,21 +182,29 @@ do_run() {
   node "$CLIENTS/three_check.mjs" --expect "$count" "$OUT/glb"; rc=$?
   record three "$([ $rc = 0 ] && echo PASS || echo FAIL) ($count files)" "$(secs "$t0")"
 
+  banner "three.js HDRLoader / EXRLoader under Node (environment maps)"
+  t0=$(now)
+  node "$CLIENTS/env_check.mjs" --expect "$env_count" --samples "$OUT/env/samples" "$OUT/env"; rc=$?
+  record env "$([ $rc = 0 ] && echo PASS || echo FAIL) ($env_count maps vs the reference in kcd/m2)" "$(secs "$t0")"
+
   banner "headless Chromium + three.js (screenshots: out/browser-zenith.png, out/browser-horizon.png)"
   t0=$(now)
+  # The issue-6 grid, plus two HDR domes (one unsaturated, one clipped) and two tone maps; the
+  # environment runs' .glb files are ordinary domes already covered.
   local others=()
-  while IFS= read -r f; do others+=("$f"); done < <(ls "$OUT"/glb/*.glb | grep -v '/default.glb$')
+  while IFS= read -r f; do others+=("$f"); done < <(ls "$OUT"/glb/*.glb | grep -v -E '/(default|hdr_[^/]*|ldr_[^/]*|env_[^/]*)\.glb$')
+  others+=("$OUT/glb/hdr_sun45-180_ev-6_tex256x64.glb" "$OUT/glb/hdr_sun60-90_ev0_tex256x64.glb" "$OUT/glb/ldr_reinhard_ev1.glb" "$OUT/glb/ldr_aces_ev2_sun60-90_tex256x64.glb")
   node "$CLIENTS/browser_test.mjs" --timeout 480 --shots "$ROOT/out" "$OUT/glb/default.glb" "${others[@]}" >"$OUT/browser.log" 2>&1; rc=$?
   cat "$OUT/browser.log"
   mkdir -p "$OUT/browser"; mv "$ROOT"/out/browser-*-*.png "$OUT/browser/" 2>/dev/null
   n=$(grep -c '^SKIPPED' "$OUT/browser.log")
-  record browser "$([ $rc = 0 ] && echo PASS || echo FAIL) ($((count - n)) files pixel-checked, $n too coarse for SwiftShader skipped)" "$(secs "$t0")"
+  record browser "$([ $rc = 0 ] && echo PASS || echo FAIL) ($(( ${#others[@]} + 1 - n )) of $count files pixel-checked, $n too coarse for SwiftShader skipped)" "$(secs "$t0")"
 
   banner "Blender (bpy $BPY_VERSION, its glTF importer)"
   t0=$(now)
   local bpy_python="$BPY_VENV/bin/python"
   [ -x "$bpy_python" ] || bpy_python="$(find_python311 || echo python3)"
-  "$bpy_python" "$CLIENTS/blender_check.py" --expect "$count" "$OUT/glb"; rc=$?
+  "$bpy_python" "$CLIENTS/blender_check.py" --expect "$count" --env "$OUT/env" --samples "$OUT/env/samples" --env-expect "$env_count" --render "$OUT/glb"; rc=$?
   if [ $rc = 77 ]; then
     if [ $REQUIRE_BLENDER = 1 ]; then
       echo "FAIL: Blender checks were SKIPPED, but CI=true / DOMEGEN_REQUIRE_BLENDER=1 requires them"
@@ -167,7 +213,7 @@ do_run() {
       record blender "SKIPPED (bpy not available; set up with: bash .ci/clients.sh install)" "$(secs "$t0")"
     fi
   else
-    record blender "$([ $rc = 0 ] && echo PASS || echo FAIL) ($count files)" "$(secs "$t0")"
+    record blender "$([ $rc = 0 ] && echo PASS || echo FAIL) ($count files, $env_count environment maps, 1 Cycles render)" "$(secs "$t0")"
   fi
 
   banner "OpenSceneGraph (osgconv, osgviewer under Xvfb)"
@@ -204,12 +250,12 @@ do_run() {
 
   banner "summary"
   local k fail=0
-  for k in generate selftest validator three browser blender osg; do
+  for k in generate selftest validator three env browser blender osg; do
     printf '%-10s %-6ss  %s\n' "$k" "${TIME[$k]:-?}" "${RESULT[$k]:-NOT RUN}"
     case "${RESULT[$k]:-FAIL}" in PASS*|SKIPPED*) ;; *) fail=1 ;; esac
   done
   local passed=0 failed=0 skipped=0
-  for k in generate selftest validator three browser blender osg; do
+  for k in generate selftest validator three env browser blender osg; do
     case "${RESULT[$k]:-FAIL}" in PASS*) passed=$((passed + 1)) ;; SKIPPED*) skipped=$((skipped + 1)) ;; *) failed=$((failed + 1)) ;; esac
   done
   echo "clients: $passed passed, $failed failed, $skipped skipped"

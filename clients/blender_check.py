@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Blender (PyPI ``bpy``) imports every .glb with its own glTF importer and checks it.
 
-    python3.11 blender_check.py [--expect N] PATH...
+    python3.11 blender_check.py [--expect N] [--env PATH --samples DIR [--env-expect N] [--render]] PATH...
 
 Needs ``pip install bpy==5.0.1`` (Python 3.11). If bpy cannot be imported the script prints
 ``SKIPPED: Blender checks (bpy not available: <reason>)`` and exits with 77, never 0, so the CI
@@ -22,7 +22,28 @@ Per file, after ``bpy.ops.import_scene.gltf``:
     u = 0.25 at the east horizon vertex (Blender +X) and u = 0 or 1 at the north one (+Y);
   * where the sun is at least 30 deg from the zenith (untextured files): the brightest
     vertices lie toward the sun's compass azimuth in Blender's frame, e.g. --sun 60,90 puts
-    them at x > 0 (east), --sun 60,0 at y > 0 (north).
+    them at x > 0 (east), --sun 60,0 at y > 0 (north);
+  * HDR domes (emissiveTexture + KHR_materials_emissive_strength + KHR_materials_specular 0):
+    the importer's Principled BSDF has Base Color (0,0,0), Metallic 0, Roughness 1, Specular
+    IOR Level 0 (specularFactor 0), an Image Texture (sRGB, the PNG's size) linked straight to
+    Emission Color (no Mix in between) and Emission Strength == the file's emissiveStrength
+    (1e-6), no Color Attribute node, no colour attribute; the same UV checks as any texture;
+    the image's top row as Blender holds it, sRGB-decoded x Emission Strength, has the mean
+    luminance of Preetham's zenith (its own formula here) x 2^EV within 2 % (absolute kcd/m2).
+
+Environment maps (--env: .hdr/.exr files or folders; --samples: env_check.mjs's JSON):
+  * bpy.data.images.load: the size of env_check's three.js load, a float buffer, 4 channels, a
+    linear (non-sRGB) colour space; a World with Environment Texture (equirectangular) ->
+    Background -> World Output is linked;
+  * image.pixels (bottom row first) at env_check's sample texels: .exr == three's floats
+    (1e-6 relative); .hdr == byte·2^(e-136) of the raw RGBE bytes (1e-6; Blender 5.0 decodes to
+    the bucket's lower edge, Radiance's colour.c to its centre, three to byte·2^(e-128)/255) and
+    within 1/128 of the largest channel of three's floats;
+  * --render: Cycles renders one map (the first with the sun off the north-south axis) through a
+    9x9 perspective camera looking toward azimuth 45 deg, 30 deg up, fov 90 deg (Closest
+    interpolation): every pixel equals the texel that domegen's layout puts in that pixel's ray
+    direction (compass azimuth atan2(x, y): column (az + 90)/360 W, row zenith angle/180 H),
+    i.e. the default mapping shows north on +Y and east on +X, as the glTF importer does.
 """
 import json
 import math
@@ -83,6 +104,10 @@ def accessor(js, binc, idx):
     if a.get("normalized") and scale:
         out = np.maximum(out / scale, -1.0)
     return out
+
+
+# Luminance from linear sRGB: the middle row of the inverse of CONVENTIONS.md's XYZ->RGB matrix.
+RGB_TO_Y = list(np.linalg.inv(np.array([[3.240479, -1.53715, -0.49853], [-0.969256, 1.875991, 0.041556], [0.055648, -0.204043, 1.057311]]))[1])
 
 
 def srgb8(c):
@@ -155,7 +180,8 @@ def check_file(path):
     extras = mesh_js.get("extras", {})
     radius = float(extras.get("radius_m", 500.0))
     mat_js = js["materials"][prim["material"]] if "material" in prim else {}
-    textured = "baseColorTexture" in mat_js.get("pbrMetallicRoughness", {})
+    hdr = "emissiveTexture" in mat_js
+    textured = hdr or "baseColorTexture" in mat_js.get("pbrMetallicRoughness", {})
     gpos = accessor(js, binc, prim["attributes"]["POSITION"])
     gcol = accessor(js, binc, prim["attributes"]["COLOR_0"])[:, :3] if "COLOR_0" in prim["attributes"] else None
     nv = len(gpos)
@@ -264,9 +290,46 @@ def check_file(path):
                 check(img.colorspace_settings.name in ("sRGB",), f"image colour space {img.colorspace_settings.name!r}, not sRGB")
                 notes.append(f"image {img.size[0]}x{img.size[1]} {img.colorspace_settings.name}")
             types = path_nodes(n, tree)
-            check("ShaderNodeEmission" in types, f"texture reaches the output without the unlit Emission shader (path {sorted(types)})")
+            if not hdr:
+                check("ShaderNodeEmission" in types, f"texture reaches the output without the unlit Emission shader (path {sorted(types)})")
             check("ShaderNodeMix" not in types and "ShaderNodeMixRGB" not in types and "ShaderNodeVectorMath" not in types,
                   f"texture is mixed with something before the shader: {sorted(types)}")
+        if hdr:
+            ext = mat_js.get("extensions", {})
+            strength = ext.get("KHR_materials_emissive_strength", {}).get("emissiveStrength", 1.0)
+            spec = ext.get("KHR_materials_specular", {}).get("specularFactor", 1.0)
+            bsdfs = [n for n in tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled" and reaches_output(n, tree)]
+            check(len(bsdfs) == 1, f"HDR dome: {len(bsdfs)} Principled BSDF nodes reach the output, expected 1")
+            for b in bsdfs:
+                def val(name):
+                    i = b.inputs[name]
+                    return None if i.is_linked else (tuple(i.default_value)[:3] if hasattr(i.default_value, "__len__") else float(i.default_value))
+                emi = [l for l in tree.links if l.to_node == b and l.to_socket.name == "Emission Color"]
+                check(len(emi) == 1 and emi[0].from_node.bl_idname == "ShaderNodeTexImage",
+                      f"HDR dome: Emission Color is fed by {[l.from_node.bl_idname for l in emi]}, not straight from the Image Texture")
+                es = val("Emission Strength")
+                check(es is not None and abs(es / strength - 1) <= 1e-6, f"HDR dome: Emission Strength {es} != file emissiveStrength {strength}")
+                check(val("Base Color") == (0.0, 0.0, 0.0), f"HDR dome: Base Color {val('Base Color')} is not black (or is linked)")
+                check(val("Metallic") == 0.0 and val("Roughness") == 1.0, f"HDR dome: Metallic {val('Metallic')}, Roughness {val('Roughness')}")
+                sl = val("Specular IOR Level")
+                check(sl is not None and abs(sl - spec) < 1e-9 and spec == 0, f"HDR dome: Specular IOR Level {sl}, file specularFactor {spec} (want 0)")
+                notes.append(f"Principled: Emission Strength {es}, Specular IOR Level {sl}, Base Color {val('Base Color')}")
+                # What Blender emits at the zenith: the image's top row (Blender's last pixel
+                # row), sRGB-decoded, x Emission Strength, against Preetham's zenith luminance.
+                imgs = [n.image for n in img_live if n.image]
+                th, T = extras.get("sun_zenith_deg"), extras.get("turbidity")
+                if imgs and es is not None and th is not None and T is not None:
+                    im = imgs[0]
+                    w, h = im.size
+                    a = np.empty(len(im.pixels), dtype=np.float32)
+                    im.pixels.foreach_get(a)
+                    top = a.reshape(h, w, 4)[h - 1, :, :3].astype(np.float64)
+                    lin = np.where(top <= 0.04045, top / 12.92, ((top + 0.055) / 1.055) ** 2.4) * es
+                    yl = float((lin @ np.array(RGB_TO_Y)).mean())
+                    ts = math.radians(th)
+                    yz = ((4.0453 * T - 4.971) * math.tan((4 / 9 - T / 120) * (math.pi - 2 * ts)) - 0.2155 * T + 2.4192) * 2.0 ** extras.get("exposure_ev", 0)
+                    check(abs(yl / yz - 1) <= 0.02, f"HDR dome: Blender's zenith emission (top row x strength) has luminance {yl:.4f}, Preetham's zenith {yz:.4f} kcd/m2 x 2^EV (> 2 %)")
+                    notes.append(f"zenith emission Y {yl:.4f} vs {yz:.4f} kcd/m2 ({(yl / yz - 1) * 100:+.2f} %)")
         uvl = me.uv_layers.active
         check(uvl is not None, "no UV map on the textured dome")
         if uvl is not None:
@@ -292,19 +355,186 @@ def check_file(path):
     return errs, notes
 
 
+# ---------------------------------------------------------------- environment maps
+def rgbe_blender(q):
+    """Blender 5.0's imbuf decoding of one RGBE pixel (measured): byte * 2^(e - 136), the bucket's
+    lower edge (Radiance's own colour.c adds 0.5; three.js divides by 255); e == 0 is black."""
+    r, g, b, e = q
+    if e == 0:
+        return np.zeros(3)
+    return np.array([r, g, b], dtype=np.float64) * math.ldexp(1.0, e - 136)
+
+
+def load_env_world(path, rotate_deg=0.0):
+    """Load the map as Blender's World -> Environment Texture; returns (image, world, env node).
+    rotate_deg != 0 (self-test only) turns the map about +Z with a Mapping node."""
+    import warnings
+    img = bpy.data.images.load(os.path.abspath(path), check_existing=False)
+    world = bpy.data.worlds.new("domegen_env")
+    bpy.context.scene.world = world
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        world.use_nodes = True
+    nt = world.node_tree
+    bg = next((n for n in nt.nodes if n.bl_idname == "ShaderNodeBackground"), None) or nt.nodes.new("ShaderNodeBackground")
+    out = next((n for n in nt.nodes if n.bl_idname == "ShaderNodeOutputWorld"), None) or nt.nodes.new("ShaderNodeOutputWorld")
+    if not bg.outputs["Background"].is_linked:
+        nt.links.new(bg.outputs["Background"], out.inputs["Surface"])
+    env = nt.nodes.new("ShaderNodeTexEnvironment")
+    env.image = img
+    nt.links.new(env.outputs["Color"], bg.inputs["Color"])
+    if rotate_deg:
+        tc = nt.nodes.new("ShaderNodeTexCoord")
+        mp = nt.nodes.new("ShaderNodeMapping")
+        mp.inputs["Rotation"].default_value[2] = math.radians(rotate_deg)
+        nt.links.new(tc.outputs["Generated"], mp.inputs["Vector"])
+        nt.links.new(mp.outputs["Vector"], env.inputs["Vector"])
+    return img, world, env
+
+
+def render_env_check(img, env, errs, notes):
+    """Cycles: a 9x9 camera toward azimuth 45 deg, 30 deg up; each pixel == the texel domegen's layout puts on its ray."""
+    import tempfile
+    from mathutils import Vector
+    sc = bpy.context.scene
+    env.interpolation = "Closest"
+    sc.render.engine = "CYCLES"
+    sc.cycles.device = "CPU"
+    sc.cycles.samples = 1
+    sc.cycles.use_denoising = False
+    sc.cycles.filter_width = 0.01
+    sc.render.resolution_x = sc.render.resolution_y = 9
+    sc.render.resolution_percentage = 100
+    sc.render.film_transparent = False
+    sc.view_settings.view_transform = "Standard"
+    sc.render.image_settings.file_format = "OPEN_EXR"
+    sc.render.image_settings.color_depth = "32"
+    cam = bpy.data.cameras.new("domegen_cam")
+    cam.angle = math.radians(90.0)
+    co = bpy.data.objects.new("domegen_cam", cam)
+    sc.collection.objects.link(co)
+    sc.camera = co
+    az, el = math.radians(45.0), math.radians(30.0)
+    co.rotation_euler = Vector((math.sin(az) * math.cos(el), math.cos(az) * math.cos(el), math.sin(el))).to_track_quat("-Z", "Y").to_euler()
+    bpy.context.view_layer.update()
+    with tempfile.TemporaryDirectory() as td:
+        sc.render.filepath = os.path.join(td, "env.exr")
+        res, _ = quiet(lambda: bpy.ops.render.render(write_still=True))
+        r = bpy.data.images.load(sc.render.filepath, check_existing=False)
+        a = np.empty(len(r.pixels), dtype=np.float32)
+        r.pixels.foreach_get(a)
+        shot = a.reshape(r.size[1], r.size[0], 4)[:, :, :3].astype(np.float64)
+    W, H = img.size
+    tex = np.empty(len(img.pixels), dtype=np.float32)
+    img.pixels.foreach_get(tex)
+    tex = tex.reshape(H, W, 4)[:, :, :3].astype(np.float64)
+    fr = [co.matrix_world.to_3x3() @ v for v in cam.view_frame(scene=sc)]  # top-right, bottom-right, bottom-left, top-left
+    worst, bad = 0.0, 0
+    for j in range(9):  # rows from the bottom
+        for i in range(9):
+            p = fr[2] + (fr[1] - fr[2]) * ((i + 0.5) / 9) + (fr[3] - fr[2]) * ((j + 0.5) / 9)
+            d = p.normalized()
+            azd = math.degrees(math.atan2(d.x, d.y))
+            th = math.degrees(math.acos(max(-1.0, min(1.0, d.z))))
+            col = ((azd + 90.0) / 360.0 * W) % W
+            row_top = th / 180.0 * H
+            got = shot[j, i]
+            best = None
+            for dc in (-1, 0, 1):  # texel-boundary ties: any neighbour of the exact position
+                for dr in (-1, 0, 1):
+                    c = int(math.floor(col + 0.49 * dc)) % W
+                    rt = min(H - 1, max(0, int(math.floor(row_top + 0.49 * dr))))
+                    want = tex[H - 1 - rt, c]
+                    e = np.abs(got - want).max() / max(want.max(), 1e-9)
+                    best = e if best is None else min(best, e)
+            worst = max(worst, best)
+            bad += best > 1e-4
+    if bad:
+        errs.append(f"Cycles render: {bad} of 81 pixels differ from the texel domegen's layout puts in their direction (worst {worst:.2e}): the world's default mapping is not north +Y / east +X")
+    notes.append(f"Cycles 9x9 toward az 45 el 30: {81 - bad} of 81 pixels == the texel on their ray (max rel {worst:.1e})")
+
+
+def check_env(path, samples_dir, render, rotate_deg=0.0):
+    errs, notes = [], []
+
+    def check(cond, msg):
+        if not cond:
+            errs.append(msg)
+
+    sp = os.path.join(samples_dir, os.path.basename(path) + ".samples.json")
+    if not os.path.exists(sp):
+        return [f"{sp} missing (run env_check.mjs --samples first)"], notes
+    ref = json.load(open(sp))
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    (img, world, env), log = quiet(lambda: load_env_world(path, rotate_deg))
+    W, H = img.size
+    check((W, H) == (ref["width"], ref["height"]), f"Blender size {W}x{H}, three loaded {ref['width']}x{ref['height']}")
+    check(img.is_float, "image is not a float buffer")
+    check(img.channels == 4, f"image has {img.channels} channels")
+    cs = img.colorspace_settings.name
+    check(cs != "sRGB" and "Linear" in cs, f"colour space {cs!r}: not linear")
+    check(env.projection == "EQUIRECTANGULAR", f"Environment Texture projection {env.projection}")
+    bg = world.node_tree.nodes.get("Background")
+    check(any(l.from_node == env and l.to_node.bl_idname == "ShaderNodeBackground" for l in world.node_tree.links), "Environment Texture not linked to the Background")
+    check(any(l.from_node.bl_idname == "ShaderNodeBackground" and l.to_node.bl_idname == "ShaderNodeOutputWorld" for l in world.node_tree.links), "Background not linked to the World Output")
+    notes.append(f"{img.file_format} {W}x{H} float {img.channels} ch, {cs!r}, depth {img.depth}")
+    px = np.empty(len(img.pixels), dtype=np.float32)
+    img.pixels.foreach_get(px)
+    px = px.reshape(H, W, 4).astype(np.float64)
+    worst, worst3 = 0.0, 0.0
+    for s in ref["samples"]:
+        got = px[H - 1 - s["row"], s["col"], :3]
+        three = np.array(s["three"])
+        m = max(float(np.abs(three).max()), 1e-9)
+        if ref["format"] == "exr":
+            d = float(np.abs(got - three).max()) / m
+            worst = max(worst, d)
+            check(d <= 1e-6, f"texel (col {s['col']}, row {s['row']} from the top): Blender {got.tolist()} != three {three.tolist()}")
+        else:
+            want = rgbe_blender(s["rgbe"])
+            d = float(np.abs(got - want).max()) / max(float(want.max()), 1e-9)
+            d3 = float(np.abs(got - three).max()) / m
+            worst, worst3 = max(worst, d), max(worst3, d3)
+            check(d <= 1e-6, f"texel (col {s['col']}, row {s['row']}): Blender {got.tolist()} != byte*2^(e-136) {want.tolist()} of RGBE {s['rgbe']}")
+            check(d3 <= 1 / 128, f"texel (col {s['col']}, row {s['row']}): Blender {got.tolist()} vs three {three.tolist()}: {d3:.2e} of the largest channel > 1/128")
+    notes.append(f"{len(ref['samples'])} texels vs {'three (max rel ' + format(worst, '.1e') + ')' if ref['format'] == 'exr' else 'byte*2^(e-136) (max rel ' + format(worst, '.1e') + '), vs three ' + format(worst3, '.1e')}")
+    if render:
+        render_env_check(img, env, errs, notes)
+    return errs, notes
+
+
 def main(argv):
     expect = None
-    paths = []
+    env_expect = None
+    paths, env_paths = [], []
+    samples_dir = None
+    render = False
+    rotate_deg = 0.0
     i = 0
     while i < len(argv):
-        if argv[i] == "--expect":
-            expect = int(argv[i + 1])
+        if argv[i] in ("--expect", "--env-expect", "--env", "--samples"):
+            if argv[i] == "--expect":
+                expect = int(argv[i + 1])
+            elif argv[i] == "--env-expect":
+                env_expect = int(argv[i + 1])
+            elif argv[i] == "--env":
+                env_paths.append(argv[i + 1])
+            else:
+                samples_dir = argv[i + 1]
+            i += 2
+            continue
+        if argv[i] == "--render":
+            render = True
+            i += 1
+            continue
+        if argv[i] == "--rotate-world-deg":  # self-test of the render check only
+            rotate_deg = float(argv[i + 1])
             i += 2
             continue
         paths.append(argv[i])
         i += 1
-    if not paths:
-        print("usage: blender_check.py [--expect N] PATH...")
+    if not paths and not env_paths:
+        print("usage: blender_check.py [--expect N] [--env PATH --samples DIR [--env-expect N] [--render]] PATH...")
         return 2
     files = []
     for p in paths:
@@ -312,6 +542,12 @@ def main(argv):
             files += sorted(os.path.join(p, f) for f in os.listdir(p) if f.lower().endswith(".glb"))
         else:
             files.append(p)
+    env_files = []
+    for p in env_paths:
+        if os.path.isdir(p):
+            env_files += sorted(os.path.join(p, f) for f in os.listdir(p) if f.lower().endswith((".hdr", ".exr")))
+        else:
+            env_files.append(p)
     print(f"Blender {bpy.app.version_string}, glTF importer {'.'.join(map(str, __import__('addon_utils').module_bl_info(__import__('io_scene_gltf2'))['version']))}")
     failed = 0
     for f in files:
@@ -323,11 +559,41 @@ def main(argv):
         for e in errs:
             print(f"       {e}")
         failed += bool(errs)
-    bad = failed > 0 or not files
+    bad = failed > 0 or not (files or env_files)
     print(f"blender_check: {len(files)} file(s), {failed} failed" + (f", expected {expect}" if expect is not None else ""))
     if expect is not None and len(files) != expect:
         print(f"FAIL: {len(files)} files but --expect {expect}")
         bad = True
+    if env_paths:
+        # The render check: the first map whose sun is off the north-south axis (a mirrored
+        # east/west would then show), else the first map.
+        pick = None
+        if render and env_files:
+            for f in env_files:
+                try:
+                    sun = json.load(open(os.path.join(samples_dir, os.path.basename(f) + ".samples.json"))).get("sun")
+                except Exception:
+                    sun = None
+                if sun and sun[1] % 180 != 0:
+                    pick = f
+                    break
+            pick = pick or env_files[0]
+        env_failed = 0
+        for f in env_files:
+            try:
+                errs, notes = check_env(f, samples_dir or os.path.dirname(f), f == pick, rotate_deg)
+            except Exception as e:
+                errs, notes = [f"exception: {type(e).__name__}: {e}"], []
+            print(f"{'FAIL' if errs else 'ok  '} {f}" + (f" ({'; '.join(notes)})" if notes else ""))
+            for e in errs:
+                print(f"       {e}")
+            env_failed += bool(errs)
+        print(f"blender_check: {len(env_files)} environment map(s), {env_failed} failed" + (f", expected {env_expect}" if env_expect is not None else ""))
+        if env_failed or not env_files:
+            bad = True
+        if env_expect is not None and len(env_files) != env_expect:
+            print(f"FAIL: {len(env_files)} environment maps but --env-expect {env_expect}")
+            bad = True
     print("blender_check: FAILED" if bad else "blender_check: passed")
     return 1 if bad else 0
 

@@ -20,7 +20,10 @@
 // sRGB-encodes (IEC 61966-2-1); where the ray passes through a shared edge or vertex, any of
 // the triangles there is accepted (the rasterizer's tie rule picks one). Textured files: the hit's interpolated TEXCOORD_0 samples the
 // file's decoded PNG bilinearly in linear light (three uploads it as sRGB8, so the GPU filters
-// in linear). Rays below the horizon must show the magenta background; rays within 0.5° of the
+// in linear). HDR domes (--tonemap none: emissiveTexture × KHR_materials_emissive_strength,
+// black base colour, specular 0; three makes a MeshPhysicalMaterial, lit by nothing): the same
+// linear sample × the emissive strength, clamped to 1 by the 8-bit sRGB framebuffer (three's
+// NoToneMapping does not compress it), i.e. sRGB8(min(1, decoded texel × strength)). Rays below the horizon must show the magenta background; rays within 0.5° of the
 // horizon edge are skipped (pixel coverage there is a rasterization detail).
 // Tolerances (8-bit sRGB, per channel): zenith centre pixel ±3 (the zenith is the vertex with
 // the largest y: its COLOR_0 is also compared directly), other samples ±3 for vertex colours,
@@ -99,7 +102,10 @@ const hardTimer = setTimeout(async () => {
 
 // ---------- expectations from the file itself ----------
 function textureSampler(file, dome) {
-  const tex = file.json.textures[dome.material.pbrMetallicRoughness.baseColorTexture.index];
+  const m = dome.material;
+  const hdr = !!m.emissiveTexture;
+  const tex = file.json.textures[(hdr ? m.emissiveTexture : m.pbrMetallicRoughness.baseColorTexture).index];
+  const scale = hdr ? (m.extensions && m.extensions.KHR_materials_emissive_strength ? m.extensions.KHR_materials_emissive_strength.emissiveStrength : 1) * (m.emissiveFactor ? m.emissiveFactor[0] : 1) : 1;
   const img = decodePng(readBufferView(file, file.json.images[tex.source].bufferView));
   const sampler = tex.sampler !== undefined ? file.json.samplers[tex.sampler] : {};
   const lin = new Float64Array(img.width * img.height * 3);
@@ -112,14 +118,14 @@ function textureSampler(file, dome) {
   };
   const ws = sampler.wrapS ?? 10497, wt = sampler.wrapT ?? 10497;
   return {
-    img, sampler,
+    img, sampler, hdr, scale,
     sample(u, v) { // glTF: v = 0 is the first (top) row of the image; three uses flipY = false
       const x = u * img.width - 0.5, y = v * img.height - 0.5;
       const x0 = Math.floor(x), y0 = Math.floor(y), fx = x - x0, fy = y - y0;
       const out = [0, 0, 0];
       for (const [dx, dy, wgt] of [[0, 0, (1 - fx) * (1 - fy)], [1, 0, fx * (1 - fy)], [0, 1, (1 - fx) * fy], [1, 1, fx * fy]]) {
         const t = (wrap(wt, y0 + dy, img.height) * img.width + wrap(ws, x0 + dx, img.width)) * 3;
-        for (let k = 0; k < 3; k++) out[k] += wgt * lin[t + k];
+        for (let k = 0; k < 3; k++) out[k] += wgt * lin[t + k] * scale;
       }
       return out;
     },
@@ -177,7 +183,8 @@ try {
     const extras = dome.mesh.extras || {};
     const radius = extras.radius_m ?? 500;
     const az = ((extras.sun_azimuth_deg ?? 180) * Math.PI) / 180;
-    const textured = !!(dome.material && dome.material.pbrMetallicRoughness && dome.material.pbrMetallicRoughness.baseColorTexture);
+    const hdr = !!(dome.material && dome.material.emissiveTexture);
+    const textured = hdr || !!(dome.material && dome.material.pbrMetallicRoughness && dome.material.pbrMetallicRoughness.baseColorTexture);
     const tex = textured ? textureSampler(file, dome) : null;
     // SwiftShader (the only WebGL without a GPU) mis-interpolates vertex attributes of huge
     // triangles with vertices on (or near) the camera plane: seen with --segments 3..6
@@ -261,11 +268,17 @@ try {
       if (n < 20) fileErrs.push(`${view.name}: only ${n} sky samples compared`);
     }
     const m = loaded.material;
-    if (m.type !== 'MeshBasicMaterial') fileErrs.push(`material ${m.type} is not MeshBasicMaterial`);
+    if (!hdr && m.type !== 'MeshBasicMaterial') fileErrs.push(`material ${m.type} is not MeshBasicMaterial`);
+    if (hdr) {
+      if (m.type !== 'MeshPhysicalMaterial') fileErrs.push(`HDR dome: material ${m.type} is not MeshPhysicalMaterial`);
+      if (m.emissiveIntensity !== tex.scale) fileErrs.push(`HDR dome: emissiveIntensity ${m.emissiveIntensity} != emissive strength ${tex.scale}`);
+      if (m.specularIntensity !== 0 || m.color.some((c) => c !== 0) || !m.hasEmissiveMap) fileErrs.push(`HDR dome: specularIntensity ${m.specularIntensity}, color ${m.color}, emissiveMap ${m.hasEmissiveMap}`);
+      notes.push(`HDR: ${m.type} emissiveIntensity ${m.emissiveIntensity}, toneMapping ${loaded.toneMapping}`);
+    }
     if (textured && (m.hasColorAttr || m.vertexColors)) fileErrs.push('textured file: color attribute / vertexColors present (texture × COLOR_0)');
     if (!textured && !m.vertexColors) fileErrs.push('untextured file: vertexColors false');
     if (pageErrors.length) fileErrs.push(`page errors: ${pageErrors.splice(0).join(' | ')}`);
-    console.log(`${fileErrs.length ? 'FAIL' : 'ok  '} ${f} (${textured ? 'texture' : 'COLOR_0'}; ${notes.join('; ')})`);
+    console.log(`${fileErrs.length ? 'FAIL' : 'ok  '} ${f} (${hdr ? 'HDR emissive texture' : textured ? 'texture' : 'COLOR_0'}; ${notes.join('; ')})`);
     for (const x of fileErrs.slice(0, 12)) console.log(`       ${x}`);
     if (fileErrs.length > 12) console.log(`       … and ${fileErrs.length - 12} more`);
     if (fileErrs.length) failed = true;

@@ -5,7 +5,17 @@
 //
 // Per file (parsed from an ArrayBuffer with GLTFLoader.parse; see lib/node_shims.mjs):
 //   * exactly one Mesh in the scene; its position count equals the file's POSITION count;
-//   * material is MeshBasicMaterial (KHR_materials_unlit), color (1,1,1), single-sided (FrontSide);
+//   * LDR files: material is MeshBasicMaterial (KHR_materials_unlit), color (1,1,1), FrontSide;
+//   * HDR files (--tonemap none: emissiveTexture + KHR_materials_emissive_strength): material is
+//     MeshPhysicalMaterial (KHR_materials_specular makes three use it; MeshStandardMaterial only
+//     if the file has no KHR_materials_specular), FrontSide, color (0,0,0), metalness 0,
+//     roughness 1, emissive (1,1,1), emissiveIntensity == the file's emissiveStrength (and
+//     extras.hdr.emissive_strength, 1e-6), specularIntensity == specularFactor == 0,
+//     emissiveMap = the decoded PNG in sRGB, no map, no `color` attribute, vertexColors false,
+//     a `uv` attribute; every texel == sRGB8(reference radiance × 2^EV / strength) ±1 (the
+//     reference: lib/preetham.mjs in kcd/m², texel centres u = az/360, v = θ/90), the brightest
+//     texel channel is 255 and the strength == the largest reference channel over the texels
+//     (1e-5), i.e. decoded texel × strength is the sky in kcd/m²;
 //   * without a texture: a `color` attribute with count == position count and the file's
 //     COLOR_0 values (zenith vertex compared), material.vertexColors === true, no map;
 //   * with a texture (baseColorTexture): material.map present, sRGB colour space, the decoded
@@ -13,14 +23,16 @@
 //     shows once, not texture × COLOR_0;
 //   * every triangle faces the centre: cross(b−a, c−a)·centroid < 0, and none is degenerate;
 //   * max y ≈ radius (extras.radius_m, else 500), min y == 0 exactly (horizon ring), all
-//     vertices at distance ≈ radius.
-// Also prints (informational) the zenith colour against an independent float64 Preetham +
-// "seed" tone map reference (lib/preetham.mjs) computed from the mesh extras.
+//     vertices at distance ≈ radius;
+//   * LDR against the independent float64 Preetham + the file's tone map (seed, reinhard, aces)
+//     and exposure (extras.tonemap, extras.exposure_ev; lib/preetham.mjs): the zenith COLOR_0
+//     within the colour format's rounding (float 1e-5, unorm16 0.5/65535, unorm8 0.5/255, + 1e-5),
+//     every texel of an LDR texture ±1/255.
 import fs from 'node:fs';
 import path from 'node:path';
 import { installShims } from './lib/node_shims.mjs';
 import { readGlb, readDome, zenithVertex, srgbEncode } from './lib/glb.mjs';
-import { skyModel } from './lib/preetham.mjs';
+import { skyModel, skyRadiance, dir } from './lib/preetham.mjs';
 
 installShims();
 const THREE = await import('three');
@@ -54,7 +66,10 @@ for (const f of files) {
     const dome = readDome(file);
     const extras = dome.mesh.extras || {};
     const radius = extras.radius_m ?? 500;
-    const textured = !!(dome.material && dome.material.pbrMetallicRoughness && dome.material.pbrMetallicRoughness.baseColorTexture);
+    const hdr = !!(dome.material && dome.material.emissiveTexture);
+    const textured = hdr || !!(dome.material && dome.material.pbrMetallicRoughness && dome.material.pbrMetallicRoughness.baseColorTexture);
+    const tonemap = extras.tonemap ?? 'seed', ev = extras.exposure_ev ?? 0;
+    const isModel = extras.model === 'preetham1999' && extras.sun_zenith_deg !== undefined;
 
     const gltf = await parse(bytes);
     const meshes = [];
@@ -65,9 +80,31 @@ for (const f of files) {
     const mat = mesh.material;
     const P = geom.attributes.position;
     check(P.count === dome.positions.length, `position count ${P.count} != file ${dome.positions.length}`);
-    check(mat.isMeshBasicMaterial === true, `material is ${mat.type}, not MeshBasicMaterial (unlit)`);
     check(mat.side === THREE.FrontSide, `material.side ${mat.side} is not FrontSide (single-sided)`);
-    check(mat.color.r === 1 && mat.color.g === 1 && mat.color.b === 1, `material.color ${mat.color.toArray()} != (1,1,1)`);
+    let strength = null;
+    if (!hdr) {
+      check(mat.isMeshBasicMaterial === true, `material is ${mat.type}, not MeshBasicMaterial (unlit)`);
+      check(mat.color.r === 1 && mat.color.g === 1 && mat.color.b === 1, `material.color ${mat.color.toArray()} != (1,1,1)`);
+    } else {
+      const ext = dome.material.extensions || {};
+      const es = ext.KHR_materials_emissive_strength, sp = ext.KHR_materials_specular;
+      check(!ext.KHR_materials_unlit, 'HDR dome is unlit (KHR_materials_unlit): three would ignore the emissive strength');
+      check(!!es, 'HDR dome without KHR_materials_emissive_strength');
+      strength = es ? es.emissiveStrength : 1;
+      const xs = extras.hdr && extras.hdr.emissive_strength;
+      check(typeof xs === 'number' && Math.abs(xs / strength - 1) <= 1e-6, `extras.hdr.emissive_strength ${xs} != material emissiveStrength ${strength}`);
+      check(extras.hdr && extras.hdr.unit === 'kcd/m2', `extras.hdr.unit ${extras.hdr && extras.hdr.unit} is not kcd/m2`);
+      if (sp) check(mat.isMeshPhysicalMaterial === true, `file has KHR_materials_specular but three made ${mat.type}, not MeshPhysicalMaterial`);
+      else check(mat.isMeshStandardMaterial === true, `material is ${mat.type}, not MeshStandardMaterial`);
+      check(!!sp && sp.specularFactor === 0, `HDR dome: KHR_materials_specular specularFactor ${sp && sp.specularFactor}, expected 0 (no reflections)`);
+      if (mat.isMeshPhysicalMaterial) check(mat.specularIntensity === 0, `specularIntensity ${mat.specularIntensity} != 0`);
+      check(mat.color.r === 0 && mat.color.g === 0 && mat.color.b === 0, `material.color ${mat.color.toArray()} is not black`);
+      check(mat.metalness === 0 && mat.roughness === 1, `metalness ${mat.metalness}, roughness ${mat.roughness} (want 0, 1)`);
+      check(!!mat.emissive && mat.emissive.r === 1 && mat.emissive.g === 1 && mat.emissive.b === 1, `material.emissive ${mat.emissive && mat.emissive.toArray()} != (1,1,1)`);
+      check(mat.emissiveIntensity === strength, `emissiveIntensity ${mat.emissiveIntensity} != file emissiveStrength ${strength}`);
+      check(!mat.map, 'HDR dome has a base colour map');
+      notes.push(`${mat.type} emissiveIntensity ${mat.emissiveIntensity} specularIntensity ${mat.specularIntensity}`);
+    }
     mesh.updateWorldMatrix(true, false);
     check(mesh.matrixWorld.equals(new THREE.Matrix4()), 'mesh has a non-identity world transform');
 
@@ -87,8 +124,8 @@ for (const f of files) {
         notes.push(`zenith sRGB8 ${want.map((c) => Math.round(srgbEncode(c) * 255)).join(',')}`);
       }
     } else {
-      const map = mat.map;
-      check(!!map, 'textured dome: material.map missing');
+      const map = hdr ? mat.emissiveMap : mat.map;
+      check(!!map, `textured dome: material.${hdr ? 'emissiveMap' : 'map'} missing`);
       check(!C, 'textured dome has a `color` attribute: three would show texture × COLOR_0');
       check(mat.vertexColors === false, `textured dome: material.vertexColors is ${mat.vertexColors} (texture × vertex colour)`);
       check(!!geom.attributes.uv, 'textured dome: no `uv` attribute (TEXCOORD_0)');
@@ -98,17 +135,28 @@ for (const f of files) {
         check(img && img.complete && img.width > 0 && img.height > 0, 'texture image was not decoded');
         if (img && img.png) {
           notes.push(`texture ${img.width}x${img.height} PNG colourType ${img.png.colorType} ${img.png.bitDepth}-bit${img.png.srgbChunk ? ' sRGB-chunk' : ''}${img.png.gamma ? ` gAMA ${img.png.gamma}` : ''}`);
-          if (extras.model === 'preetham1999' && extras.sun_zenith_deg !== undefined) {
-            // Informational: the top-row texel centres are θ = 90°/H/2 from the zenith.
-            const sky = skyModel(extras.turbidity, extras.sun_zenith_deg, extras.sun_azimuth_deg);
-            let worst = 0;
-            for (const [x, y] of [[0, 0], [img.width >> 1, 0], [0, img.height - 1], [img.width >> 2, img.height >> 1]]) {
-              const th = ((y + 0.5) / img.height) * (Math.PI / 2), ph = ((x + 0.5) / img.width) * 2 * Math.PI;
-              const ref = sky([Math.sin(th) * Math.sin(ph), Math.cos(th), -Math.sin(th) * Math.cos(ph)]).map((c) => Math.round(srgbEncode(c) * 255));
-              const got = [0, 1, 2].map((k) => img.data[(y * img.width + x) * 4 + k]);
-              worst = Math.max(worst, ...got.map((v, k) => Math.abs(v - ref[k])));
+          if (extras.texture) check(extras.texture === `${img.width}x${img.height}`, `texture ${img.width}x${img.height}, extras.texture ${extras.texture}`);
+          if (isModel) {
+            // Every texel against the reference at its centre (u = az/360, v = θ/90).
+            const sky = hdr ? skyRadiance(extras.turbidity, extras.sun_zenith_deg, extras.sun_azimuth_deg, ev)
+              : skyModel(extras.turbidity, extras.sun_zenith_deg, extras.sun_azimuth_deg, { tonemap, exposure: ev });
+            let worst = 0, at = null, maxTexel = 0, maxRef = 0;
+            for (let y = 0; y < img.height; y++) for (let x = 0; x < img.width; x++) {
+              const ref = sky(dir(((y + 0.5) / img.height) * (Math.PI / 2), ((x + 0.5) / img.width) * 2 * Math.PI));
+              for (let k = 0; k < 3; k++) {
+                const t = img.data[(y * img.width + x) * 4 + k];
+                const e = Math.round(srgbEncode(hdr ? Math.max(0, ref[k]) / strength : ref[k]) * 255);
+                if (Math.abs(t - e) > worst) { worst = Math.abs(t - e); at = [x, y, k, t, e]; }
+                maxTexel = Math.max(maxTexel, t); maxRef = Math.max(maxRef, ref[k]);
+              }
             }
-            notes.push(`texels vs reference: max |Δ| ${worst}/255`);
+            check(worst <= 1, `texel (${at && at.slice(0, 2)}) channel ${at && at[2]} is ${at && at[3]}, reference ${hdr ? 'radiance / strength' : tonemap + ' ' + ev + ' EV'} gives ${at && at[4]} (±1)`);
+            notes.push(`texels vs reference (${hdr ? 'kcd/m² / strength' : tonemap + ' ' + ev + ' EV'}): max |Δ| ${worst}/255`);
+            if (hdr) {
+              check(maxTexel === 255, `brightest texel channel is ${maxTexel}, not 255 (texture normalised by its brightest channel)`);
+              check(Math.abs(strength / maxRef - 1) <= 1e-5, `emissive strength ${strength} != largest reference channel ${maxRef} kcd/m² × 2^EV over the texel centres`);
+              notes.push(`strength ${strength} = max channel ${maxRef.toFixed(6)} kcd/m²`);
+            }
           }
         }
       }
@@ -155,11 +203,15 @@ for (const f of files) {
       notes.push(`brightest toward az ${az.toFixed(1)}°`);
     }
 
-    // Informational cross-check of the zenith colour against the independent reference.
-    if (!textured && dome.colors && extras.model === 'preetham1999' && extras.sun_zenith_deg !== undefined && (extras.tonemap ?? 'seed') === 'seed') {
-      const ref = skyModel(extras.turbidity, extras.sun_zenith_deg, extras.sun_azimuth_deg)([0, 1, 0]);
+    // The zenith colour against the independent reference with the file's tone map and exposure.
+    if (!textured && dome.colors && isModel) {
+      const ref = skyModel(extras.turbidity, extras.sun_zenith_deg, extras.sun_azimuth_deg, { tonemap, exposure: ev })([0, 1, 0]);
       const z = dome.colors[zenithVertex(dome.positions)];
-      notes.push(`zenith vs reference: max |Δ| ${Math.max(...z.map((v, k) => Math.abs(v - ref[k]))).toExponential(2)} linear`);
+      const d = Math.max(...z.map((v, k) => Math.abs(v - ref[k])));
+      const cf = dome.prim.attributes.COLOR_0 !== undefined ? file.json.accessors[dome.prim.attributes.COLOR_0].componentType : 5126;
+      const tol = (cf === 5121 ? 0.5 / 255 : cf === 5123 ? 0.5 / 65535 : 0) + 1e-5;
+      check(d <= tol, `zenith COLOR_0 ${z} vs reference (${tonemap}, ${ev} EV) ${ref}: |Δ| ${d.toExponential(2)} > ${tol.toExponential(2)}`);
+      notes.push(`zenith vs reference (${tonemap}, ${ev} EV): max |Δ| ${d.toExponential(2)} linear`);
     }
     checked++;
   } catch (e) {

@@ -7,9 +7,14 @@
 //   * any file has an error or a warning (CONVENTIONS.md §5: zero errors, zero warnings), or
 //     reports ACCESSOR_INDEX_TRIANGLE_DEGENERATE at any severity (CONVENTIONS.md §2), or
 //   * the number of files checked differs from --expect N, or no file was found, or
+//   * an HDR dome (a material with KHR_materials_emissive_strength) gets any message about its
+//     extensions being unsupported (UNSUPPORTED_EXTENSION): the validator must check them, and
+//     its report's info.extensionsUsed must list what the file declares;
 //   * the negative test fails: copies of the first valid file are corrupted (POSITION accessor
 //     count +1 while the GLB stays well-formed; an index pointing past the last vertex) and the
-//     validator MUST report errors for each, so this step cannot pass vacuously.
+//     validator MUST report errors for each, so this step cannot pass vacuously; likewise for
+//     the first valid HDR dome: emissiveStrength −1, specularFactor 2 (VALUE_NOT_IN_RANGE) and
+//     KHR_materials_specular dropped from extensionsUsed (UNDECLARED_EXTENSION).
 import fs from 'node:fs';
 import path from 'node:path';
 import { createRequire } from 'node:module';
@@ -61,6 +66,8 @@ function summarize(report) {
 
 let failed = false;
 let firstValid = null;
+let firstHdr = null;
+let hdrCount = 0;
 const totals = {};
 for (const f of files) {
   const bytes = fs.readFileSync(f);
@@ -78,7 +85,19 @@ for (const f of files) {
   }
   const s = summarize(report);
   const degenerate = report.issues.messages.filter((m) => m.code === 'ACCESSOR_INDEX_TRIANGLE_DEGENERATE');
-  const bad = s.errors > 0 || s.warnings > 0 || degenerate.length > 0;
+  let bad = s.errors > 0 || s.warnings > 0 || degenerate.length > 0;
+  const json = readGlb(new Uint8Array(bytes)).json;
+  const isHdr = (json.materials || []).some((m) => m.extensions && m.extensions.KHR_materials_emissive_strength);
+  if (isHdr) {
+    hdrCount++;
+    const unsupported = report.issues.messages.filter((m) => m.code === 'UNSUPPORTED_EXTENSION');
+    const listed = (report.info && report.info.extensionsUsed) || [];
+    const missing = (json.extensionsUsed || []).filter((e) => !listed.includes(e));
+    if (unsupported.length || missing.length) {
+      console.log(`FAIL ${f}: HDR dome: the validator did not check its extensions (${unsupported.map((m) => m.message).join('; ')}${missing.length ? ` not in info.extensionsUsed: ${missing}` : ''})`);
+      bad = true;
+    }
+  }
   const detail = [0, 1, 2, 3].map((k) => s.codes(s.bySeverity[k])).map((c, k) => (c ? ` ${['E', 'W', 'I', 'H'][k]}[${c}]` : '')).join('');
   console.log(`${bad ? 'FAIL' : 'ok  '} ${f}: errors=${s.errors} warnings=${s.warnings} infos=${s.infos} hints=${s.hints}${detail}`);
   for (const m of report.issues.messages) {
@@ -86,10 +105,13 @@ for (const f of files) {
     if (m.severity <= 1 || m.code === 'ACCESSOR_INDEX_TRIANGLE_DEGENERATE') console.log(`       ${['ERROR', 'WARNING', 'INFO', 'HINT'][m.severity]} ${m.code} at ${m.pointer ?? m.offset ?? '?'}: ${m.message}`);
   }
   if (bad) failed = true;
-  else if (!firstValid) firstValid = { f, bytes };
+  else {
+    if (!firstValid) firstValid = { f, bytes };
+    if (isHdr && !firstHdr) firstHdr = { f, bytes };
+  }
 }
 
-console.log(`validator ${validator.version()}: checked ${files.length} file(s)` + (expect !== null ? `, expected ${expect}` : ''));
+console.log(`validator ${validator.version()}: checked ${files.length} file(s) (${hdrCount} HDR)` + (expect !== null ? `, expected ${expect}` : ''));
 if (Object.keys(totals).length) console.log('message codes over all files: ' + Object.entries(totals).map(([k, v]) => `${k} (${v})`).join('; '));
 if (files.length === 0) { console.log('FAIL: no .glb files found'); failed = true; }
 if (expect !== null && files.length !== expect) { console.log(`FAIL: checked ${files.length} files but --expect ${expect}`); failed = true; }
@@ -120,15 +142,26 @@ if (negative) {
         },
       },
     ];
-    for (const c of corruptions) {
-      const g = readGlb(new Uint8Array(firstValid.bytes)); // fresh copy each time
+    const hdrCorruptions = [
+      { name: 'HDR: emissiveStrength −1', want: 'VALUE_NOT_IN_RANGE', make: (g) => { g.json.materials[0].extensions.KHR_materials_emissive_strength.emissiveStrength = -1; } },
+      { name: 'HDR: specularFactor 2', want: 'VALUE_NOT_IN_RANGE', make: (g) => { g.json.materials[0].extensions.KHR_materials_specular.specularFactor = 2; } },
+      { name: 'HDR: KHR_materials_specular not in extensionsUsed', want: 'UNDECLARED_EXTENSION', make: (g) => { g.json.extensionsUsed = g.json.extensionsUsed.filter((e) => e !== 'KHR_materials_specular'); } },
+    ];
+    const runs = corruptions.map((c) => ({ ...c, src: firstValid }));
+    if (firstHdr) {
+      const m = readGlb(new Uint8Array(firstHdr.bytes)).json.materials[0];
+      if (m.extensions && m.extensions.KHR_materials_specular) runs.push(...hdrCorruptions.map((c) => ({ ...c, src: firstHdr })));
+      else runs.push(...hdrCorruptions.slice(0, 1).map((c) => ({ ...c, src: firstHdr })));
+    }
+    for (const c of runs) {
+      const g = readGlb(new Uint8Array(c.src.bytes)); // fresh copy each time
       g.bin = new Uint8Array(g.bin);
       c.make(g);
       const bytes = writeGlb(g.json, g.bin);
       readGlb(bytes); // still a well-formed GLB
       const s = summarize(await validate(bytes, 'corrupt.glb'));
-      const flagged = s.errors > 0;
-      console.log(`${flagged ? 'ok  ' : 'FAIL'} negative test (${c.name}) on ${path.basename(firstValid.f)}: errors=${s.errors} [${s.codes(s.bySeverity[0])}]${flagged ? ' (flagged, as it must be)' : ' — the validator did NOT flag a corrupt file'}`);
+      const flagged = s.errors > 0 && (!c.want || s.bySeverity[0].some((m) => m.code === c.want));
+      console.log(`${flagged ? 'ok  ' : 'FAIL'} negative test (${c.name}) on ${path.basename(c.src.f)}: errors=${s.errors} [${s.codes(s.bySeverity[0])}]${flagged ? ' (flagged, as it must be)' : ` — the validator did NOT flag a corrupt file${c.want ? ' with ' + c.want : ''}`}`);
       if (!flagged) failed = true;
     }
   }

@@ -41,7 +41,11 @@ window.domeLoad = async function (url, w, h) {
   const m = mesh.material;
   return {
     info,
-    material: { type: m.type, vertexColors: m.vertexColors, hasMap: !!m.map, mapColorSpace: m.map ? m.map.colorSpace : null, side: m.side, hasColorAttr: !!mesh.geometry.attributes.color },
+    material: {
+      type: m.type, vertexColors: m.vertexColors, hasMap: !!m.map, mapColorSpace: m.map ? m.map.colorSpace : null, side: m.side, hasColorAttr: !!mesh.geometry.attributes.color,
+      color: m.color.toArray(), hasEmissiveMap: !!m.emissiveMap, emissiveIntensity: m.emissiveIntensity ?? null, specularIntensity: m.specularIntensity ?? null,
+    },
+    toneMapping: renderer.toneMapping === THREE.NoToneMapping ? 'NoToneMapping' : renderer.toneMapping,
     background: BACKGROUND,
   };
 };

@@ -3,15 +3,18 @@
 // developed and self-tested before (or independently of) the real binary. Not used by CI
 // unless CLIENTS_SELFTEST=1. Same flags as domegen, plus --pack-tight (write u16/u8 VEC3
 // colours without the 4-byte stride padding, to see what the validator says about that).
+// Also --tonemap none (HDR emissive dome, with --texture) / --exposure EV, and --env FILE.hdr
+// (flat RGBE, north at u = 1/4; --env-width, --ground-albedo), each with broken variants.
 import fs from 'node:fs';
 import path from 'node:path';
 import { writeGlb } from '../lib/glb.mjs';
 import { encodePngRgb8 } from '../lib/png.mjs';
-import { skyModel, dir } from '../lib/preetham.mjs';
+import { skyModel, skyRadiance, dir } from '../lib/preetham.mjs';
+import { encodeRgbeFlat } from '../lib/rgbe.mjs';
 import { srgbEncode } from '../lib/glb.mjs';
 
 const args = process.argv.slice(2);
-const opt = { segments: 64, rings: null, sun: [45, 180], turbidity: 3, radius: 500, texture: null, colorFormat: 'float', packTight: false, out: null, flip: false, textureAndColor: false, southIsMinusZ: false };
+const opt = { tonemap: 'seed', exposure: 0, env: null, envWidth: 2048, albedo: 0, bad: new Set(), segments: 64, rings: null, sun: [45, 180], turbidity: 3, radius: 500, texture: null, colorFormat: 'float', packTight: false, out: null, flip: false, textureAndColor: false, southIsMinusZ: false };
 for (let i = 0; i < args.length; i++) {
   const a = args[i];
   const next = () => args[++i];
@@ -23,6 +26,14 @@ for (let i = 0; i < args.length; i++) {
   else if (a === '--texture') { const t = next(); opt.texture = t.includes('x') ? t.split('x').map(Number) : [Number(t), Number(t)]; }
   else if (a === '--color-format') opt.colorFormat = next();
   else if (a === '--pack-tight') opt.packTight = true;
+  else if (a === '--tonemap') opt.tonemap = next();
+  else if (a === '--exposure') opt.exposure = Number(next());
+  else if (a === '--env') opt.env = next();
+  else if (a === '--env-width') opt.envWidth = parseInt(next(), 10);
+  else if (a === '--ground-albedo') opt.albedo = Number(next());
+  // HDR dome: strength x 2 / KHR_materials_unlit kept / no KHR_materials_specular;
+  // environment map: north at u = 0 / zenith at the bottom / ground off / cd/m² instead of kcd/m².
+  else if (['--bad-hdr-strength', '--bad-hdr-unlit', '--bad-hdr-specular', '--bad-env-north-at-0', '--bad-env-flip', '--bad-env-ground', '--bad-env-cd'].includes(a)) opt.bad.add(a.slice(6));
   // Deliberately broken variants, for the harness's own negative self-tests:
   else if (a === '--bad-flip-winding') opt.flip = true; // triangles face outward
   else if (a === '--bad-texture-and-color') opt.textureAndColor = true; // texture x COLOR_0
@@ -33,7 +44,10 @@ for (let i = 0; i < args.length; i++) {
 }
 if (!opt.out) { console.error('missing OUT.glb'); process.exit(2); }
 const M = opt.segments, N = opt.rings ?? Math.max(1, Math.floor(M / 4)), R = opt.radius;
-const sky = skyModel(opt.turbidity, opt.sun[0], opt.sun[1]);
+const hdr = opt.tonemap === 'none';
+if (hdr && !opt.texture) { console.error('--tonemap none needs --texture'); process.exit(2); }
+const sky = skyModel(opt.turbidity, opt.sun[0], opt.sun[1], { tonemap: hdr ? 'seed' : opt.tonemap, exposure: opt.exposure });
+const radiance = skyRadiance(opt.turbidity, opt.sun[0], opt.sun[1], opt.exposure);
 const textured = !!opt.texture;
 
 // Vertices. Untextured: one apex + N rings of M. Textured: (N+1) rows of (M+1) (seam and apex duplicated for UVs).
@@ -132,23 +146,58 @@ const json = {
   meshes: [{
     name: 'sky dome',
     primitives: [{ attributes, indices: indicesAcc, material: 0, mode: 4 }],
-    extras: { model: 'preetham1999', turbidity: opt.turbidity, sun_zenith_deg: opt.sun[0], sun_azimuth_deg: opt.sun[1], rings: N, segments: M, radius_m: R, tonemap: 'seed' },
+    extras: { model: 'preetham1999', turbidity: opt.turbidity, sun_zenith_deg: opt.sun[0], sun_azimuth_deg: opt.sun[1], rings: N, segments: M, radius_m: R, tonemap: opt.tonemap, exposure_ev: opt.exposure },
   }],
   materials: [material],
 };
 if (textured) {
   const [W, H] = opt.texture;
   const rgb = new Uint8Array(W * H * 3);
-  for (let y = 0; y < H; y++) for (let x = 0; x < W; x++) {
-    const c = sky(dir(((y + 0.5) / H) * (Math.PI / 2), ((x + 0.5) / W) * 2 * Math.PI));
-    c.forEach((v, k) => (rgb[(y * W + x) * 3 + k] = Math.round(srgbEncode(v) * 255)));
-  }
+  const lin = [];
+  for (let y = 0; y < H; y++) for (let x = 0; x < W; x++) lin.push((hdr ? radiance : sky)(dir(((y + 0.5) / H) * (Math.PI / 2), ((x + 0.5) / W) * 2 * Math.PI)).map((v) => Math.max(0, v)));
+  const strength = hdr ? Math.max(...lin.map((c) => Math.max(...c))) : 1;
+  lin.forEach((c, i) => c.forEach((v, k) => (rgb[i * 3 + k] = Math.round(srgbEncode(v / strength) * 255))));
   const png = encodePngRgb8(W, H, rgb);
   const view = addView(png);
   json.images = [{ bufferView: view, mimeType: 'image/png' }];
   json.samplers = [{ magFilter: 9729, minFilter: 9729, wrapS: 10497, wrapT: 33071 }];
   json.textures = [{ source: 0, sampler: 0 }];
-  material.pbrMetallicRoughness.baseColorTexture = { index: 0 };
+  if (!hdr) material.pbrMetallicRoughness.baseColorTexture = { index: 0 };
+  else {
+    const st = Math.fround(opt.bad.has('hdr-strength') ? 2 * strength : strength);
+    material.name = 'sky_emissive_hdr';
+    material.pbrMetallicRoughness.baseColorFactor = [0, 0, 0, 1];
+    material.emissiveTexture = { index: 0 };
+    material.emissiveFactor = [1, 1, 1];
+    material.extensions = { KHR_materials_emissive_strength: { emissiveStrength: st } };
+    json.extensionsUsed = ['KHR_materials_emissive_strength'];
+    if (!opt.bad.has('hdr-specular')) { material.extensions.KHR_materials_specular = { specularFactor: 0 }; json.extensionsUsed.push('KHR_materials_specular'); }
+    if (opt.bad.has('hdr-unlit')) { material.extensions.KHR_materials_unlit = {}; json.extensionsUsed.push('KHR_materials_unlit'); }
+    json.meshes[0].extras.hdr = { emissive_strength: st, unit: 'kcd/m2' };
+  }
+}
+if (opt.env) {
+  // Equirectangular: column centre u → compass azimuth 360u − 90 (north at 1/4), row centre →
+  // zenith angle 180°·v; lower half a Lambertian ground ρ·E/π (E by the midpoint rule).
+  const W = opt.envWidth, H = W / 2, f = new Float64Array(W * H * 3);
+  const k = opt.bad.has('env-cd') ? 1000 : 1;
+  const E = [0, 0, 0];
+  for (let r = 0; r < H / 2; r++) {
+    const th = ((r + 0.5) / H) * Math.PI;
+    for (let c = 0; c < W; c++) {
+      const u = (c + 0.5) / W;
+      const az = opt.bad.has('env-north-at-0') ? 360 * u : 360 * u - 90;
+      const v = radiance(dir(th, (az * Math.PI) / 180)).map((x) => Math.max(0, x) * k);
+      const rr = opt.bad.has('env-flip') ? H - 1 - r : r;
+      for (let q = 0; q < 3; q++) { f[(rr * W + c) * 3 + q] = v[q]; E[q] += v[q] * Math.cos(th) * Math.sin(th) * (Math.PI / H) * ((2 * Math.PI) / W); }
+    }
+  }
+  const g = E.map((e) => (opt.bad.has('env-ground') ? 0.5 + (opt.albedo * e) / Math.PI : (opt.albedo * e) / Math.PI));
+  for (let r = H / 2; r < H; r++) for (let c = 0; c < W; c++) {
+    const rr = opt.bad.has('env-flip') ? H - 1 - r : r;
+    for (let q = 0; q < 3; q++) f[(rr * W + c) * 3 + q] = g[q];
+  }
+  fs.writeFileSync(opt.env, encodeRgbeFlat(W, H, f));
 }
 while (binLen % 4) { parts.push(new Uint8Array(1)); binLen++; }
 const bin = new Uint8Array(binLen);
