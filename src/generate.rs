@@ -154,7 +154,12 @@ pub fn provenance(
     put("luminance_unit", "kcd/m2".into());
     put(
         "colour_space",
-        "linear sRGB (Rec. 709 primaries, D65), clamped to [0, 1]".into(),
+        if settings.display().is_hdr() {
+            "linear sRGB (Rec. 709 primaries, D65); the texture holds radiance / hdr.emissive_strength"
+        } else {
+            "linear sRGB (Rec. 709 primaries, D65), clamped to [0, 1]"
+        }
+        .into(),
     );
     match settings.texture {
         Some(t) => {
