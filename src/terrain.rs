@@ -74,6 +74,8 @@ pub enum TerrainParameter {
     Eye,
     /// Vertex count after decimation.
     VertexCount,
+    /// The perspective preview's camera (size, field of view, pitch).
+    View,
 }
 
 impl fmt::Display for TerrainParameter {
@@ -86,6 +88,7 @@ impl fmt::Display for TerrainParameter {
             TerrainParameter::Heightmap => "heightmap size (pixels)",
             TerrainParameter::Eye => "eye position (m)",
             TerrainParameter::VertexCount => "terrain vertex count",
+            TerrainParameter::View => "perspective view",
         })
     }
 }
@@ -312,24 +315,16 @@ pub fn load_heightmap(path: &Path) -> Result<HeightField, TerrainError> {
         path: path.to_path_buf(),
         why,
     };
-    let reader = image::ImageReader::open(path)
-        .map_err(|e| fail(format!("cannot open the file: {e}")))?
-        .with_guessed_format()
-        .map_err(|e| fail(format!("cannot read the file: {e}")))?;
-    if reader.format().is_none() {
-        return Err(fail(
-            "not an image this build can decode (a greyscale PNG is expected)".into(),
-        ));
-    }
-    let img = reader
-        .decode()
+    let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot open the file: {e}")))?;
+    let format = image::guess_format(&bytes).map_err(|_| {
+        fail("not an image this build can decode (a greyscale PNG is expected)".into())
+    })?;
+    let img = image::load_from_memory_with_format(&bytes, format)
         .map_err(|e| fail(format!("cannot decode the image: {e}")))?;
     let (columns, rows) = (img.width(), img.height());
     let samples: Vec<f64> = match &img {
         image::DynamicImage::ImageLuma8(g) => g.pixels().map(|p| p.0[0] as f64 / 255.0).collect(),
-        image::DynamicImage::ImageLumaA8(g) => {
-            g.pixels().map(|p| p.0[0] as f64 / 255.0).collect()
-        }
+        image::DynamicImage::ImageLumaA8(g) => g.pixels().map(|p| p.0[0] as f64 / 255.0).collect(),
         image::DynamicImage::ImageLuma16(g) => {
             g.pixels().map(|p| p.0[0] as f64 / 65535.0).collect()
         }
@@ -397,27 +392,41 @@ fn value_noise(seed: u64, octave: u32, u: f64, v: f64) -> f64 {
     top + (bottom - top) * fv
 }
 
-/// Octaves of the procedural terrain's fBm.
+/// Octaves of the procedural terrain's noise.
 pub const PROCEDURAL_OCTAVES: u32 = 7;
 /// Lattice cells across the terrain in the first (coarsest) octave.
 pub const PROCEDURAL_BASE_CELLS: f64 = 3.0;
+
+/// `(sin, cos)` of the lattice rotation of each octave, multiples of 37.5° (written out,
+/// so no platform's `sin` enters the terrain).
+const OCTAVE_ROTATIONS: [(f64, f64); PROCEDURAL_OCTAVES as usize] = [
+    (0.0, 1.0),
+    (0.608_761_429_008_720_6, 0.793_353_340_291_235_2),
+    (0.965_925_826_289_068_3, 0.258_819_045_102_520_8),
+    (0.923_879_532_511_286_7, -0.382_683_432_365_089_8),
+    (0.5, -0.866_025_403_784_438_6),
+    (-0.130_526_192_220_051_6, -0.991_444_861_373_810_4),
+    (-0.707_106_781_186_547_5, -0.707_106_781_186_547_5),
+];
 
 fn smoothstep(e0: f64, e1: f64, x: f64) -> f64 {
     let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
     t * t * (3.0 - 2.0 * t)
 }
 
-/// The built-in procedural terrain: a basin of low rolling ground at the centre rising to
-/// hills and ridges toward the edges, so the default eye (at the centre) sees terrain
-/// receding into the haze in every direction.
+/// The built-in procedural terrain: rolling ground around the centre rising to ridged
+/// mountains from about a fifth of the way out, so the default eye (at the centre) sees
+/// ridge behind ridge receding into the haze in every direction.
 ///
-/// Fractal value noise (fBm, our own): [`PROCEDURAL_OCTAVES`] octaves, lattice doubling
-/// per octave from [`PROCEDURAL_BASE_CELLS`] cells across, amplitude halving, quintic
-/// interpolation of lattice values from a SplitMix64 hash of (seed, octave, i, j). The
-/// noise `n` is shaped as `n^1.5 · (0.15 + 0.85·smoothstep(0.1, 0.9, r))`, r the distance
-/// from the centre over the half side, then normalised so that the field spans [0, 1]
-/// exactly. Integer hashing and IEEE arithmetic only: bit-identical on every platform
-/// for a seed; different seeds give different terrains.
+/// Our own fractal value noise over [`PROCEDURAL_OCTAVES`] octaves (lattice doubling
+/// and amplitude halving per octave from [`PROCEDURAL_BASE_CELLS`] cells across, each
+/// octave's lattice turned by a further 37.5° about the centre; lattice values from a
+/// SplitMix64 hash of (seed, octave, i, j), quintic interpolation): `rolling` is its
+/// plain sum (fBm), `ridged` the sum of `(1 − |2n − 1|)²` per octave (sharp crests), and
+/// the height is `0.2·rolling + ridged · smoothstep(0.1, 0.7, r)`, r the distance from
+/// the centre over the half side, normalised so that the field spans [0, 1] exactly.
+/// Integer hashing and IEEE arithmetic only: bit-identical on every
+/// platform for a seed; different seeds give different terrains.
 pub fn procedural_height_field(seed: u64, samples: u32) -> HeightField {
     let n = samples.max(2);
     let last = (n - 1) as f64;
@@ -425,20 +434,24 @@ pub fn procedural_height_field(seed: u64, samples: u32) -> HeightField {
     for row in 0..n {
         for column in 0..n {
             let (u, v) = (column as f64 / last, row as f64 / last);
-            let mut sum = 0.0;
+            let (mut rolling, mut ridged, mut norm) = (0.0, 0.0, 0.0);
             let mut amplitude = 1.0;
-            let mut norm = 0.0;
             let mut frequency = PROCEDURAL_BASE_CELLS;
-            for octave in 0..PROCEDURAL_OCTAVES {
-                sum += amplitude * value_noise(seed, octave, u * frequency, v * frequency);
+            for (octave, (sin_a, cos_a)) in OCTAVE_ROTATIONS.iter().enumerate() {
+                // Each octave's lattice turned by its own angle: no axis-aligned crests.
+                let (x, z) = (u - 0.5, v - 0.5);
+                let (ru, rv) = (cos_a * x - sin_a * z, sin_a * x + cos_a * z);
+                let noise = value_noise(seed, octave as u32, ru * frequency, rv * frequency);
+                let crest = 1.0 - (2.0 * noise - 1.0).abs();
+                rolling += amplitude * noise;
+                ridged += amplitude * crest * crest;
                 norm += amplitude;
                 amplitude *= 0.5;
                 frequency *= 2.0;
             }
-            let noise = sum / norm;
             let r = (2.0 * u - 1.0).hypot(2.0 * v - 1.0);
-            let basin = 0.15 + 0.85 * smoothstep(0.1, 0.9, r);
-            values.push(noise * noise.sqrt() * basin);
+            let mountains = smoothstep(0.1, 0.7, r);
+            values.push(0.2 * rolling / norm + ridged / norm * mountains);
         }
     }
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
@@ -502,9 +515,7 @@ impl TerrainMesh {
     pub fn new(spec: &TerrainSpec) -> Result<Self, TerrainError> {
         let field = match spec.source() {
             TerrainSource::Heightmap(path) => load_heightmap(path)?,
-            TerrainSource::Procedural { seed, samples } => {
-                procedural_height_field(*seed, *samples)
-            }
+            TerrainSource::Procedural { seed, samples } => procedural_height_field(*seed, *samples),
         };
         Self::from_height_field(&field, spec.size_m, spec.height_range_m, spec.decimate)
     }
@@ -705,7 +716,9 @@ impl TerrainMesh {
 /// The default viewpoint: [`DEFAULT_EYE_HEIGHT_M`] (1.7 m) above the terrain surface at
 /// the centre of the square (x = z = 0).
 pub fn default_eye(terrain: &TerrainMesh) -> [f64; 3] {
-    let ground = terrain.height_at(0.0, 0.0).unwrap_or(terrain.height_range_m[0]);
+    let ground = terrain
+        .height_at(0.0, 0.0)
+        .unwrap_or(terrain.height_range_m[0]);
     [0.0, ground + DEFAULT_EYE_HEIGHT_M, 0.0]
 }
 
