@@ -2,13 +2,17 @@
 //! types. Nothing below this module sees a flag string.
 
 use clap::Parser;
+use domegen::aerial::Albedo;
 use domegen::bake::{ColourEncoding, Precision, TextureSpec};
 use domegen::colour::Tonemap;
 use domegen::dome::DomeSpec;
 use domegen::environment::{EnvironmentFormat, EnvironmentSpec};
-use domegen::generate::{self, DomeSettings, EnvironmentRequest, Extras, PreviewRequest};
+use domegen::generate::{
+    self, DomeSettings, EnvironmentRequest, Extras, PreviewRequest, TerrainRequest,
+};
 use domegen::sky::{self, Preetham1999};
 use domegen::solar::{Observer, UtcDateTime};
+use domegen::terrain::{TerrainError, TerrainParameter, TerrainSource, TerrainSpec};
 use domegen::timelapse;
 use domegen::{Error, Parameter, ParameterError};
 use std::path::PathBuf;
@@ -88,6 +92,63 @@ pub struct RawArgs {
     /// off. Needs vertex colours (no --texture).
     #[arg(long, value_name = "FILE.osgt")]
     pub osgt: Option<PathBuf>,
+
+    /// Put a seeded procedural terrain under the dome (its own node and mesh in the .glb),
+    /// lit by sun and sky, with Preetham aerial perspective from --eye.
+    #[arg(long)]
+    pub terrain: bool,
+
+    /// Put a terrain from this 8- or 16-bit greyscale PNG heightmap under the dome (row 0
+    /// = north edge, column 0 = west edge; black = the lowest --terrain-height).
+    #[arg(long, value_name = "FILE.png")]
+    pub heightmap: Option<PathBuf>,
+
+    /// Side of the square terrain in metres, centred under the dome; its corners (at
+    /// side/√2) must lie inside --radius [default: the dome radius].
+    #[arg(
+        long = "terrain-size",
+        value_name = "METRES",
+        allow_hyphen_values = true
+    )]
+    pub terrain_size: Option<f64>,
+
+    /// Terrain heights MIN,MAX in metres (-1000 to 10000) [default: 0 to 8 % of the size].
+    #[arg(
+        long = "terrain-height",
+        value_name = "MIN,MAX",
+        allow_hyphen_values = true
+    )]
+    pub terrain_height: Option<String>,
+
+    /// Seed of the procedural terrain.
+    #[arg(long = "terrain-seed", default_value_t = 1999, value_name = "N")]
+    pub terrain_seed: u64,
+
+    /// Samples per side of the procedural terrain, 2 to 4097.
+    #[arg(long = "terrain-samples", default_value_t = 257, value_name = "N")]
+    pub terrain_samples: u32,
+
+    /// Keep every K-th terrain sample in each direction (1 = all).
+    #[arg(long, default_value_t = 1, value_name = "K")]
+    pub decimate: u32,
+
+    /// Viewpoint X,Y,Z in metres (glTF frame) for aerial perspective and the preview
+    /// [default: 1.7 m above the terrain at its centre].
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub eye: Option<String>,
+
+    /// Ground albedo: R,G,B linear in [0, 1], or ramp (grass, rock on slopes, snow high).
+    #[arg(long, default_value = "ramp", value_name = "R,G,B|ramp")]
+    pub albedo: String,
+
+    /// Light the terrain but skip extinction and in-scattering (costs nothing then).
+    #[arg(long = "no-aerial-perspective")]
+    pub no_aerial_perspective: bool,
+
+    /// Compass heading of the terrain preview's camera, degrees [default: away from the
+    /// sun, its azimuth + 180].
+    #[arg(long = "view-heading", value_name = "DEG", allow_hyphen_values = true)]
+    pub view_heading: Option<f64>,
 
     #[command(flatten)]
     pub dome: DomeFlags,
@@ -330,6 +391,7 @@ pub fn usage(e: &ParameterError) -> String {
 pub fn describe(e: &Error) -> String {
     match e {
         Error::Parameter(p) => usage(p),
+        Error::Terrain(t) => terrain_usage(t),
         other => other.to_string(),
     }
 }
@@ -413,6 +475,7 @@ fn validate(raw: RawArgs) -> Result<Job, String> {
     let (turbidity, settings) = dome_settings(&raw.dome)?;
     let sky =
         Preetham1999::new(turbidity, sky::sun_from_degrees(theta, phi)).map_err(|e| usage(&e))?;
+    let terrain = terrain_request(&raw, &settings, phi)?;
     let preview = raw.preview.map(|path| PreviewRequest {
         path,
         side: raw.preview_size,
@@ -449,8 +512,125 @@ fn validate(raw: RawArgs) -> Result<Job, String> {
             preview,
             environment,
             osgt: raw.osgt,
+            terrain,
         },
     })))
+}
+
+/// Comma-separated numbers for `flag`, exactly `n` of them.
+fn parse_numbers(flag: &str, s: &str, n: usize, what: &str) -> Result<Vec<f64>, String> {
+    let v: Result<Vec<f64>, _> = s.split(',').map(|t| t.trim().parse::<f64>()).collect();
+    match v {
+        Ok(v) if v.len() == n && v.iter().all(|x| x.is_finite()) => Ok(v),
+        _ => Err(format!("{flag} '{s}' is not {what}")),
+    }
+}
+
+fn terrain_request(
+    raw: &RawArgs,
+    settings: &DomeSettings,
+    sun_azimuth_deg: f64,
+) -> Result<Option<TerrainRequest>, String> {
+    let source = match (&raw.heightmap, raw.terrain) {
+        (Some(_), true) => {
+            return Err("--terrain and --heightmap: choose one terrain source".into())
+        }
+        (Some(p), false) => TerrainSource::Heightmap(p.clone()),
+        (None, true) => TerrainSource::Procedural {
+            seed: raw.terrain_seed,
+            samples: raw.terrain_samples,
+        },
+        (None, false) => {
+            let terrain_only = raw.terrain_size.is_some()
+                || raw.terrain_height.is_some()
+                || raw.eye.is_some()
+                || raw.no_aerial_perspective
+                || raw.view_heading.is_some();
+            if terrain_only {
+                return Err("terrain flags (--terrain-size, --terrain-height, --eye, --no-aerial-perspective, --view-heading) need --terrain or --heightmap".into());
+            }
+            return Ok(None);
+        }
+    };
+    if let TerrainSource::Procedural { samples, .. } = source {
+        if !(domegen::terrain::PROCEDURAL_SAMPLES_MIN..=domegen::terrain::PROCEDURAL_SAMPLES_MAX)
+            .contains(&samples)
+        {
+            return Err(format!(
+                "--terrain-samples {samples} is outside the allowed range 2 to 4097"
+            ));
+        }
+    }
+    let size = raw.terrain_size.unwrap_or(settings.dome.radius_m());
+    let height = match &raw.terrain_height {
+        Some(h) => {
+            let v = parse_numbers("--terrain-height", h, 2, "MIN,MAX in metres, e.g. 0,800")?;
+            [v[0], v[1]]
+        }
+        None => [0.0, 0.08 * size],
+    };
+    let spec =
+        TerrainSpec::new(source, size, height, raw.decimate).map_err(|e| terrain_usage(&e))?;
+    let eye = match &raw.eye {
+        Some(e) => {
+            let v = parse_numbers("--eye", e, 3, "X,Y,Z in metres, e.g. 0,120,0")?;
+            Some([v[0], v[1], v[2]])
+        }
+        None => None,
+    };
+    let albedo = if raw.albedo == "ramp" {
+        Albedo::Ramp(Default::default())
+    } else {
+        let v = parse_numbers("--albedo", &raw.albedo, 3, "R,G,B linear in [0, 1] or ramp")?;
+        let a = Albedo::Constant([v[0], v[1], v[2]]);
+        a.check()
+            .map_err(|e| format!("--albedo {}: {e}", raw.albedo))?;
+        a
+    };
+    Ok(Some(TerrainRequest {
+        spec,
+        eye,
+        albedo,
+        aerial_perspective: !raw.no_aerial_perspective,
+        view_heading: raw
+            .view_heading
+            .unwrap_or(sun_azimuth_deg + 180.0)
+            .to_radians(),
+    }))
+}
+
+/// The flag of each terrain parameter.
+fn terrain_flag(p: TerrainParameter) -> &'static str {
+    match p {
+        TerrainParameter::Size => "--terrain-size",
+        TerrainParameter::HeightRange => "--terrain-height",
+        TerrainParameter::Decimate => "--decimate",
+        TerrainParameter::Samples => "--terrain-samples",
+        TerrainParameter::Heightmap => "--heightmap",
+        TerrainParameter::Eye => "--eye",
+        TerrainParameter::VertexCount => "--terrain-samples/--decimate (vertex count)",
+        TerrainParameter::View => "--view-heading",
+    }
+}
+
+/// A terrain error phrased for the command line.
+fn terrain_usage(e: &TerrainError) -> String {
+    match e {
+        TerrainError::Invalid {
+            parameter,
+            value,
+            allowed,
+            why,
+        } => {
+            format!(
+                "{} {value} is outside the allowed range {allowed}: {why}",
+                terrain_flag(*parameter)
+            )
+        }
+        TerrainError::Parameter(p) => usage(p),
+        TerrainError::Heightmap { .. } => format!("--heightmap: {e}"),
+        TerrainError::OutsideDome { .. } => format!("--terrain-size/--radius: {e}"),
+    }
 }
 
 /// `90s`, `10m`, `1h` or plain seconds.
@@ -584,6 +764,9 @@ fn run_single(args: &Args) -> Result<String, Error> {
     }
     if let Some(p) = &args.outputs.osgt {
         preview += &format!(", OSG scene {}", p.display());
+    }
+    if args.outputs.terrain.is_some() {
+        preview += ", with terrain";
     }
     Ok(format!(
         "wrote {}: {} vertices, {} triangles, {what}{} bytes in {:.1} ms (tessellate {:.1}, evaluate {:.1}, encode {:.1}, verify {:.1} ms){preview}",

@@ -141,6 +141,9 @@ pub enum Error {
     /// Building the glTF document or encoding an image failed.
     #[error("encoding failed: {0}")]
     Encode(String),
+    /// A terrain input or heightmap that cannot be used.
+    #[error(transparent)]
+    Terrain(#[from] crate::terrain::TerrainError),
     /// An I/O error while writing.
     #[error("{context}: {source}")]
     Io {
@@ -155,6 +158,9 @@ pub enum Error {
 impl Error {
     /// Whether the error is the user's input (exit code 2) rather than a failure of the run.
     pub fn is_usage(&self) -> bool {
-        matches!(self, Error::Parameter(_) | Error::OutputPath { .. })
+        match self {
+            Error::Terrain(t) => t.is_usage(),
+            other => matches!(other, Error::Parameter(_) | Error::OutputPath { .. }),
+        }
     }
 }

@@ -5,6 +5,7 @@
 //! requested, the texture (and no vertex colours) when one is, the preview only when
 //! asked for.
 
+use crate::aerial::{self, Albedo};
 use crate::bake::{self, ColourEncoding, Precision, PreviewSource, TextureSpec};
 use crate::colour::{Display, Tonemap, EXPOSURE_EV_LIMIT};
 use crate::dome::{DomeMesh, DomeSpec};
@@ -14,6 +15,7 @@ use crate::error::{Parameter, ParameterError};
 use crate::glb::{self, DomeContent, TextureContent};
 use crate::output::{check_output_path, StagedFile};
 use crate::sky::Preetham1999;
+use crate::terrain::{self, TerrainMesh, TerrainSource, TerrainSpec};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -354,6 +356,112 @@ pub struct Extras {
     pub environment: Option<EnvironmentRequest>,
     /// An OpenSceneGraph `.osgt` scene of the same dome (vertex colours only).
     pub osgt: Option<PathBuf>,
+    /// A terrain under the dome, in the same `.glb`.
+    pub terrain: Option<TerrainRequest>,
+}
+
+/// A terrain under the dome: geometry, viewpoint, albedo and whether to simulate
+/// aerial perspective. Nothing of it is computed unless it is requested.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TerrainRequest {
+    /// Source, size, heights and decimation.
+    pub spec: TerrainSpec,
+    /// The viewpoint in metres (glTF frame); None = [`terrain::default_eye`].
+    pub eye: Option<[f64; 3]>,
+    /// Ground albedo (constant or the default height/slope ramp).
+    pub albedo: Albedo,
+    /// Simulate extinction and in-scattering between the eye and each vertex.
+    pub aerial_perspective: bool,
+    /// Compass heading of the perspective preview, radians.
+    pub view_heading: f64,
+}
+
+/// A baked terrain: mesh, colours, eye and the `extras` of its mesh.
+#[derive(Debug, Clone)]
+pub struct BakedTerrain {
+    /// The mesh.
+    pub mesh: TerrainMesh,
+    /// Linear COLOR_0.
+    pub colours: Vec<[f32; 3]>,
+    /// The viewpoint used.
+    pub eye: [f64; 3],
+    /// The inputs, for the terrain mesh's `extras`.
+    pub extras: serde_json::Map<String, serde_json::Value>,
+    positions: Vec<[f32; 3]>,
+    normals: Vec<[f32; 3]>,
+}
+
+impl BakedTerrain {
+    /// The file content for this terrain.
+    pub fn content(&self) -> crate::glb::TerrainContent<'_> {
+        crate::glb::TerrainContent {
+            positions: &self.positions,
+            normals: &self.normals,
+            colours: &self.colours,
+            indices: &self.mesh.indices,
+            min: self.mesh.min,
+            max: self.mesh.max,
+            extras: &self.extras,
+        }
+    }
+}
+
+/// Builds and bakes a terrain: checks it lies inside the dome and the eye above the
+/// ground and inside the dome, then lights it (and applies aerial perspective).
+pub fn bake_terrain(
+    sky: &Preetham1999,
+    settings: &DomeSettings,
+    request: &TerrainRequest,
+) -> Result<BakedTerrain, Error> {
+    let mesh = TerrainMesh::new(&request.spec)?;
+    mesh.check_inside_dome(settings.dome.radius_m())?;
+    let eye = request.eye.unwrap_or_else(|| terrain::default_eye(&mesh));
+    terrain::eye_inside_dome(eye, settings.dome.radius_m())?;
+    terrain::eye_above_terrain(&mesh, eye)?;
+    let colours = aerial::bake_terrain_colours(
+        sky,
+        settings.display(),
+        &mesh,
+        eye,
+        &request.albedo,
+        request.aerial_perspective,
+    )?;
+    let mut extras = serde_json::Map::new();
+    let source = match request.spec.source() {
+        TerrainSource::Heightmap(p) => serde_json::json!({ "heightmap": p.display().to_string() }),
+        TerrainSource::Procedural { seed, samples } => {
+            serde_json::json!({ "procedural_seed": seed, "samples": samples })
+        }
+    };
+    extras.insert("source".into(), source);
+    extras.insert("size_m".into(), request.spec.size_m().into());
+    extras.insert(
+        "height_range_m".into(),
+        serde_json::json!(request.spec.height_range_m()),
+    );
+    extras.insert("decimate".into(), request.spec.decimate().into());
+    extras.insert("eye_m".into(), serde_json::json!(eye));
+    extras.insert(
+        "albedo".into(),
+        serde_json::Value::String(format!("{:?}", request.albedo)),
+    );
+    extras.insert(
+        "aerial_perspective".into(),
+        request.aerial_perspective.into(),
+    );
+    extras.insert(
+        "lighting".into(),
+        "albedo/pi x (sun irradiance x max(0, n.s) + sky irradiance x (1 + n_y)/2); aerial perspective: L0 F_ex + L_sky(horizon) (1 - F_ex), Preetham et al. 1999 sec. 5".into(),
+    );
+    extras.insert("tonemap".into(), settings.tonemap.name().into());
+    Ok(BakedTerrain {
+        positions: mesh.positions_f32(),
+        normals: mesh.normals_f32(),
+        mesh,
+        colours,
+        eye,
+        extras,
+    })
 }
 
 /// Generates one dome file (and optionally its preview); see [`generate_with`].
@@ -388,6 +496,15 @@ pub fn generate_with(
     if let Some(e) = &outputs.environment {
         check_output_path(&e.path)?;
     }
+    if outputs.terrain.is_some() && settings.display().is_hdr() {
+        return Err(ParameterError::new(
+            Parameter::Tonemap,
+            "none",
+            "seed, reinhard or aces with a terrain",
+            "the terrain's baked COLOR_0 must stay in [0, 1]",
+        )
+        .into());
+    }
     if let Some(p) = &outputs.osgt {
         if settings.texture.is_some() {
             return Err(Error::OutputPath {
@@ -405,10 +522,16 @@ pub fn generate_with(
     let t = Instant::now();
     let baked = bake(sky, &mesh, settings)?;
     let extras = provenance_of(sky, settings, &baked);
+    // Terrain work happens only when a terrain is requested.
+    let baked_terrain = match &outputs.terrain {
+        Some(request) => Some(bake_terrain(sky, settings, request)?),
+        None => None,
+    };
     timings.evaluate = t.elapsed();
 
     let t = Instant::now();
-    let c = content(&mesh, &baked, settings, &extras);
+    let mut c = content(&mesh, &baked, settings, &extras);
+    c.terrain = baked_terrain.as_ref().map(|t| t.content());
     let bytes = glb::encode(&c).map_err(Error::Encode)?;
     timings.encode = t.elapsed();
 
@@ -418,7 +541,18 @@ pub fn generate_with(
 
     let staged_preview = match preview_request {
         Some(p) => {
-            let img = preview(&mesh, &baked, settings, p.side)?;
+            // With a terrain, the preview is the scene seen from the eye.
+            let img = match (&baked_terrain, &outputs.terrain) {
+                (Some(t), Some(request)) => aerial::render_perspective(
+                    sky,
+                    settings.display(),
+                    &t.mesh,
+                    &t.colours,
+                    t.eye,
+                    aerial::PerspectiveView::toward(request.view_heading),
+                )?,
+                _ => preview(&mesh, &baked, settings, p.side)?,
+            };
             let png = bake::encode_png(&img).map_err(|e| Error::Encode(e.to_string()))?;
             Some(StagedFile::write(&p.path, &png)?)
         }

@@ -393,8 +393,10 @@ pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
     });
     let mut nodes = vec![node];
     if let (Some((attributes, indices)), Some(t)) = (terrain_primitive, content.terrain) {
-        let mut ext = json::extensions::material::Material::default();
-        ext.unlit = Some(json::extensions::material::Unlit {});
+        let ext = json::extensions::material::Material {
+            unlit: Some(json::extensions::material::Unlit {}),
+            ..Default::default()
+        };
         let terrain_material = root.push(material("terrain_unlit", [1.0; 4], None, None, ext));
         if !root.extensions_used.iter().any(|e| e == UNLIT) {
             root.extensions_used.push(UNLIT.to_string());
@@ -737,7 +739,7 @@ fn verify_terrain(
     let p = |i: u32| glam::DVec3::from_array(positions[i as usize].map(f64::from));
     for (k, tri) in indices.chunks_exact(3).enumerate() {
         let normal = (p(tri[1]) - p(tri[0])).cross(p(tri[2]) - p(tri[0]));
-        if !(normal.y > 0.0) {
+        if normal.y.is_nan() || normal.y <= 0.0 {
             return Err(format!("terrain triangle {k} does not face up"));
         }
     }

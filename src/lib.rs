@@ -16,6 +16,8 @@
 //! - [`glb`]: glTF writing and verification by reading back;
 //! - [`osgt`]: OpenSceneGraph native ASCII scenes for OSG 3.6 users;
 //! - [`output`]: atomic file writes;
+//! - [`terrain`]: terrain meshes from heightmaps or a seeded procedural field;
+//! - [`aerial`]: Preetham 1999 §5 aerial perspective and terrain lighting;
 //! - [`generate`]: the whole job for one dome;
 //! - [`timelapse`]: sequences of domes over a day for a place.
 //!
@@ -36,6 +38,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod aerial;
 pub mod bake;
 pub mod colour;
 pub mod delta_e;
@@ -50,6 +53,7 @@ pub mod osgt;
 pub mod output;
 pub mod sky;
 pub mod solar;
+pub mod terrain;
 pub mod timelapse;
 
 pub use error::{Error, Parameter, ParameterError};

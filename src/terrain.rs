@@ -428,32 +428,36 @@ fn smoothstep(e0: f64, e1: f64, x: f64) -> f64 {
 /// Integer hashing and IEEE arithmetic only: bit-identical on every
 /// platform for a seed; different seeds give different terrains.
 pub fn procedural_height_field(seed: u64, samples: u32) -> HeightField {
+    use rayon::prelude::*;
     let n = samples.max(2);
     let last = (n - 1) as f64;
-    let mut values = Vec::with_capacity(n as usize * n as usize);
-    for row in 0..n {
-        for column in 0..n {
-            let (u, v) = (column as f64 / last, row as f64 / last);
-            let (mut rolling, mut ridged, mut norm) = (0.0, 0.0, 0.0);
-            let mut amplitude = 1.0;
-            let mut frequency = PROCEDURAL_BASE_CELLS;
-            for (octave, (sin_a, cos_a)) in OCTAVE_ROTATIONS.iter().enumerate() {
-                // Each octave's lattice turned by its own angle: no axis-aligned crests.
-                let (x, z) = (u - 0.5, v - 0.5);
-                let (ru, rv) = (cos_a * x - sin_a * z, sin_a * x + cos_a * z);
-                let noise = value_noise(seed, octave as u32, ru * frequency, rv * frequency);
-                let crest = 1.0 - (2.0 * noise - 1.0).abs();
-                rolling += amplitude * noise;
-                ridged += amplitude * crest * crest;
-                norm += amplitude;
-                amplitude *= 0.5;
-                frequency *= 2.0;
-            }
-            let r = (2.0 * u - 1.0).hypot(2.0 * v - 1.0);
-            let mountains = smoothstep(0.1, 0.7, r);
-            values.push(0.2 * rolling / norm + ridged / norm * mountains);
+    let height = |row: u32, column: u32| {
+        let (u, v) = (column as f64 / last, row as f64 / last);
+        let (mut rolling, mut ridged, mut norm) = (0.0, 0.0, 0.0);
+        let mut amplitude = 1.0;
+        let mut frequency = PROCEDURAL_BASE_CELLS;
+        for (octave, (sin_a, cos_a)) in OCTAVE_ROTATIONS.iter().enumerate() {
+            // Each octave's lattice turned by its own angle: no axis-aligned crests.
+            let (x, z) = (u - 0.5, v - 0.5);
+            let (ru, rv) = (cos_a * x - sin_a * z, sin_a * x + cos_a * z);
+            let noise = value_noise(seed, octave as u32, ru * frequency, rv * frequency);
+            let crest = 1.0 - (2.0 * noise - 1.0).abs();
+            rolling += amplitude * noise;
+            ridged += amplitude * crest * crest;
+            norm += amplitude;
+            amplitude *= 0.5;
+            frequency *= 2.0;
         }
-    }
+        let r = (2.0 * u - 1.0).hypot(2.0 * v - 1.0);
+        let mountains = smoothstep(0.1, 0.7, r);
+        0.2 * rolling / norm + ridged / norm * mountains
+    };
+    // Rows in parallel; each sample depends on its own coordinates only.
+    let height = &height;
+    let values: Vec<f64> = (0..n)
+        .into_par_iter()
+        .flat_map_iter(|row| (0..n).map(move |column| height(row, column)))
+        .collect();
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let span = hi - lo;

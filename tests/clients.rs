@@ -53,3 +53,57 @@ fn real_clients_accept_every_output_or_say_they_were_skipped() {
         "no summary line:\n{stdout}"
     );
 }
+
+/// A scene with terrain (two nodes) passes the Khronos validator with no errors and
+/// no warnings too (the client grid covers domes alone).
+#[test]
+fn terrain_scene_passes_the_validator_or_says_it_was_skipped() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    if !root.join("clients/node_modules/gltf-validator").exists() {
+        let msg = "SKIPPED: validator check of a terrain scene: clients not installed (bash .ci/clients.sh install)";
+        if std::env::var("CI").as_deref() == Ok("true") {
+            panic!("{msg} (CI=true)");
+        }
+        shout(msg);
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let glb = dir.path().join("terrain.glb");
+    let out = Command::new(env!("CARGO_BIN_EXE_domegen"))
+        .args([
+            "--radius",
+            "30000",
+            "--terrain",
+            "--terrain-size",
+            "40000",
+            "--terrain-height",
+            "0,2500",
+            "--terrain-samples",
+            "129",
+        ])
+        .arg(&glb)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = Command::new("node")
+        .arg(root.join("clients/validate.mjs"))
+        .args(["--expect", "1"])
+        .arg(&glb)
+        .current_dir(root)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&v.stdout);
+    shout(&format!(
+        "validator on a terrain scene:\n{}",
+        text.lines().take(3).collect::<Vec<_>>().join("\n")
+    ));
+    assert!(
+        v.status.success(),
+        "validator failed on the terrain scene:\n{text}\n{}",
+        String::from_utf8_lossy(&v.stderr)
+    );
+}
