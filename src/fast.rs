@@ -31,6 +31,8 @@ fn hav(x: f64) -> f64 {
 /// Per-sky constants of the f32 kernel.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SkyKernelF32 {
+    c_f64: [f64; 3],
+    e_f64: [f64; 3],
     c: [f32; 3],
     /// Perez D · log₂e, so that `e^(Dγ) = 2^(D'γ)`.
     d: [f32; 3],
@@ -53,7 +55,12 @@ pub struct SkyKernelF32 {
 /// Per-row constants (θ fixed).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RowConstants {
+    /// `k = zenith_value · (1 + A e^(B/cos θ)) / F(0, θs)` for Y, x, y.
     k: [f32; 3],
+    /// `k · C` for Y, x, y.
+    kc: [f32; 3],
+    /// `k · E` for Y, x, y.
+    ke: [f32; 3],
     hav_dz: f32,
     sin_product: f32,
 }
@@ -68,6 +75,8 @@ impl SkyKernelF32 {
         let sun = sky.sun();
         let scale = std::array::from_fn(|i| zenith_values[i] / co[i].perez(1.0, sun.zenith));
         Self {
+            c_f64: co.map(|k| k.c),
+            e_f64: co.map(|k| k.e),
             c: co.map(|k| k.c as f32),
             d: co.map(|k| (k.d * std::f64::consts::LOG2_E) as f32),
             e: co.map(|k| k.e as f32),
@@ -97,17 +106,20 @@ impl SkyKernelF32 {
     /// evaluated in f64 with the exact horizon limit.
     pub fn row(&self, zenith: f64) -> RowConstants {
         let (sin_t, cos_t) = sin_cos_zenith(zenith);
-        let k = std::array::from_fn(|i| {
+        let k: [f64; 3] = std::array::from_fn(|i| {
             let (a, b) = self.gradation[i];
             let g = if cos_t > 0.0 {
                 1.0 + a * (b / cos_t).exp()
             } else {
                 1.0
             };
-            (self.scale[i] * g) as f32
+            self.scale[i] * g
         });
+        let k64: [f64; 3] = k;
         RowConstants {
-            k,
+            k: k64.map(|v| v as f32),
+            kc: std::array::from_fn(|i| (k64[i] * self.c_f64[i]) as f32),
+            ke: std::array::from_fn(|i| (k64[i] * self.e_f64[i]) as f32),
             hav_dz: hav(zenith - self.sun_zenith) as f32,
             sin_product: (sin_t * self.sin_sun_zenith) as f32,
         }
@@ -163,9 +175,10 @@ impl SkyKernelF32 {
         }
         let mut yxy: [V; 3] = [[0.0; LANES]; 3];
         for i in 0..3 {
-            let (k, c, d, e) = (row.k[i], self.c[i], self.d[i], self.e[i]);
+            // k (1 + C e^(Dγ) + E cos²γ) with k·C and k·E folded per row.
+            let (k, kc, ke, d) = (row.k[i], row.kc[i], row.ke[i], self.d[i]);
             for l in 0..LANES {
-                yxy[i][l] = k * (1.0 + c * exp2_in_range(d * gamma[l]) + e * cos2[l]);
+                yxy[i][l] = k + kc * exp2_in_range(d * gamma[l]) + ke * cos2[l];
             }
         }
         let mut mapped: V = [0.0; LANES];
