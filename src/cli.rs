@@ -31,6 +31,10 @@ clamped to [0, 1]); with --texture it is an sRGB PNG in baseColorTexture and COL
 left out, so the sky never shows as texture x COLOR_0. The file is read back and verified
 before it is renamed into place; a failed run leaves no file.
 
+Accuracy (measured, README \"How fine a dome do I need?\"): --segments 128 --rings 64
+(8193 vertices) or --texture 256x64 keep the worst direction of every test sky under
+CIEDE2000 1 (a just-visible difference); the default 64 segments has mean 0.17, worst 2.7.
+
 Exit codes: 0 written, 2 bad input (nothing written), 1 failure while writing.";
 
 /// Bakes a Preetham 1999 daylight sky into a hemisphere sky-dome glTF binary (.glb).
