@@ -77,6 +77,9 @@ pub struct Baked {
     pub texture: Option<(image::RgbImage, Vec<u8>)>,
     /// For an HDR texture, the emissive strength that restores its radiance scale.
     pub hdr_strength: Option<f32>,
+    /// Time spent encoding the PNG inside [`bake`] (reported under *encode*, not
+    /// *evaluate*).
+    pub png_time: Duration,
 }
 
 /// Wall time of each stage.
@@ -202,20 +205,26 @@ pub fn bake(sky: &Preetham1999, mesh: &DomeMesh, settings: &DomeSettings) -> Res
     match settings.texture {
         Some(spec) if display.is_hdr() => {
             let hdr = bake::bake_hdr_texture(sky, spec, display, settings.precision);
+            let t = Instant::now();
             let png = bake::encode_png(&hdr.image).map_err(|e| Error::Encode(e.to_string()))?;
+            let png_time = t.elapsed();
             Ok(Baked {
                 colours: None,
                 texture: Some((hdr.image, png)),
                 hdr_strength: Some(hdr.strength),
+                png_time,
             })
         }
         Some(spec) => {
             let img = bake::bake_texture(sky, spec, display, settings.precision);
+            let t = Instant::now();
             let png = bake::encode_png(&img).map_err(|e| Error::Encode(e.to_string()))?;
+            let png_time = t.elapsed();
             Ok(Baked {
                 colours: None,
                 texture: Some((img, png)),
                 hdr_strength: None,
+                png_time,
             })
         }
         None => Ok(Baked {
@@ -227,6 +236,7 @@ pub fn bake(sky: &Preetham1999, mesh: &DomeMesh, settings: &DomeSettings) -> Res
             )),
             texture: None,
             hdr_strength: None,
+            png_time: Duration::ZERO,
         }),
     }
 }
@@ -527,13 +537,13 @@ pub fn generate_with(
         Some(request) => Some(bake_terrain(sky, settings, request)?),
         None => None,
     };
-    timings.evaluate = t.elapsed();
+    timings.evaluate = t.elapsed().saturating_sub(baked.png_time);
 
     let t = Instant::now();
     let mut c = content(&mesh, &baked, settings, &extras);
     c.terrain = baked_terrain.as_ref().map(|t| t.content());
     let bytes = glb::encode(&c).map_err(Error::Encode)?;
-    timings.encode = t.elapsed();
+    timings.encode = t.elapsed() + baked.png_time;
 
     let t = Instant::now();
     let staged = write_verified(path, &bytes, &c)?;
