@@ -544,7 +544,7 @@ fn hit_any_rings(mesh: &DomeMesh, s: &Sample) -> Option<(usize, [f64; 3])> {
     for b in band.saturating_sub(2)..=(band + 2).min(n - 1) {
         let first = spec.triangle_of_cell(b, seg) as usize;
         for t in first..first + if b == 0 { 1 } else { 2 } {
-            if let Some(w) = barycentric(mesh, t, s.d) {
+            if let Some(w) = mesh.barycentric(t, s.d) {
                 let score = w[0].min(w[1]).min(w[2]);
                 if score > best_score {
                     best_score = score;
@@ -554,27 +554,6 @@ fn hit_any_rings(mesh: &DomeMesh, s: &Sample) -> Option<(usize, [f64; 3])> {
         }
     }
     best
-}
-
-/// Barycentric weights where the ray from the centre along `d` meets triangle `t`'s plane.
-fn barycentric(mesh: &DomeMesh, t: usize, d: [f64; 3]) -> Option<[f64; 3]> {
-    let p = |k: usize| glam::DVec3::from_array(mesh.directions[mesh.indices[3 * t + k] as usize]);
-    let (p0, p1, p2) = (p(0), p(1), p(2));
-    let dir = glam::DVec3::from_array(d);
-    let (e1, e2) = (p1 - p0, p2 - p0);
-    let h = dir.cross(e2);
-    let det = e1.dot(h);
-    if det.abs() < 1e-300 {
-        return None;
-    }
-    let s = -p0;
-    let u = s.dot(h) / det;
-    let q = s.cross(e1);
-    let v = dir.dot(q) / det;
-    if e2.dot(q) / det <= 0.0 {
-        return None;
-    }
-    Some([1.0 - u - v, u, v])
 }
 
 // ---------------------------------------------------------------------------------

@@ -4,9 +4,7 @@
 //! Everything here goes through one pipeline (CONVENTIONS.md §4):
 //! [`Preetham1999`] Yxy (kcd/m²) → [`Tonemap`] → XYZ → linear sRGB clamped to [0, 1].
 
-use crate::colour::{
-    linear_to_srgb, linear_to_srgb8, srgb_to_linear, unorm, yxy_to_display_linear_srgb, Display,
-};
+use crate::colour::{linear_to_srgb8, srgb_to_linear, unorm, yxy_to_display_linear_srgb, Display};
 use crate::dome::DomeMesh;
 use crate::error::{Parameter, ParameterError};
 use crate::fast::SkyKernelF32;
@@ -464,9 +462,4 @@ fn sample(source: PreviewSource<'_>, a: SkyAngles) -> [f64; 3] {
             })
         }
     }
-}
-
-/// sRGB 8-bit code of a linear value; re-exported for tests and clients of the chart.
-pub fn srgb8(c: f64) -> u8 {
-    (linear_to_srgb(c) * 255.0).round() as u8
 }

@@ -129,6 +129,20 @@ pub const SEED_TONEMAP_SCALE_KCD: f64 = 25.0;
 /// Most exposure correction accepted, in EV (stops) either way.
 pub const EXPOSURE_EV_LIMIT: f64 = 20.0;
 
+/// Checks an exposure correction: −20 ≤ EV ≤ 20, finite.
+pub fn check_exposure(exposure_ev: f64) -> Result<(), crate::error::ParameterError> {
+    if (-EXPOSURE_EV_LIMIT..=EXPOSURE_EV_LIMIT).contains(&exposure_ev) {
+        Ok(())
+    } else {
+        Err(crate::error::ParameterError::new(
+            crate::error::Parameter::Exposure,
+            exposure_ev,
+            "-20 ≤ EV ≤ 20",
+            "2^20 covers every sky from night to the sun's disc",
+        ))
+    }
+}
+
 /// How sky luminance becomes a displayed (or, for HDR, emitted) value: an exposure
 /// scale `2^EV` applied to luminance, then a [`Tonemap`].
 #[derive(Debug, Clone, Copy, PartialEq)]

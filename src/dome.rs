@@ -376,7 +376,7 @@ impl DomeMesh {
 
     /// Barycentric weights of the point where the ray from the centre along `d`
     /// meets the plane of triangle `t` (None if parallel or behind).
-    fn barycentric(&self, t: usize, d: [f64; 3]) -> Option<[f64; 3]> {
+    pub fn barycentric(&self, t: usize, d: [f64; 3]) -> Option<[f64; 3]> {
         let p = |k: usize| {
             let v = self.directions[self.indices[3 * t + k] as usize];
             glam::DVec3::from_array(v)

@@ -74,16 +74,7 @@ impl EnvironmentSpec {
                 "a surface reflects at most the light it receives",
             ));
         }
-        if !(-crate::colour::EXPOSURE_EV_LIMIT..=crate::colour::EXPOSURE_EV_LIMIT)
-            .contains(&exposure_ev)
-        {
-            return Err(ParameterError::new(
-                Parameter::Exposure,
-                exposure_ev,
-                "-20 ≤ EV ≤ 20",
-                "2^20 covers every sky",
-            ));
-        }
+        crate::colour::check_exposure(exposure_ev)?;
         Ok(Self {
             width,
             ground_albedo,

@@ -31,12 +31,11 @@ fn hav(x: f64) -> f64 {
 /// Per-sky constants of the f32 kernel.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SkyKernelF32 {
-    c_f64: [f64; 3],
-    e_f64: [f64; 3],
-    c: [f32; 3],
+    /// Perez C and E (f64): folded into the per-row `k·C`, `k·E`.
+    c: [f64; 3],
+    e: [f64; 3],
     /// Perez D · log₂e, so that `e^(Dγ) = 2^(D'γ)`.
     d: [f32; 3],
-    e: [f32; 3],
     sun_zenith: f64,
     sun_azimuth: f64,
     sin_sun_zenith: f64,
@@ -75,11 +74,9 @@ impl SkyKernelF32 {
         let sun = sky.sun();
         let scale = std::array::from_fn(|i| zenith_values[i] / co[i].perez(1.0, sun.zenith));
         Self {
-            c_f64: co.map(|k| k.c),
-            e_f64: co.map(|k| k.e),
-            c: co.map(|k| k.c as f32),
+            c: co.map(|k| k.c),
+            e: co.map(|k| k.e),
             d: co.map(|k| (k.d * std::f64::consts::LOG2_E) as f32),
-            e: co.map(|k| k.e as f32),
             sun_zenith: sun.zenith,
             sun_azimuth: sun.azimuth,
             sin_sun_zenith: sin_cos_zenith(sun.zenith).0,
@@ -118,8 +115,8 @@ impl SkyKernelF32 {
         let k64: [f64; 3] = k;
         RowConstants {
             k: k64.map(|v| v as f32),
-            kc: std::array::from_fn(|i| (k64[i] * self.c_f64[i]) as f32),
-            ke: std::array::from_fn(|i| (k64[i] * self.e_f64[i]) as f32),
+            kc: std::array::from_fn(|i| (k64[i] * self.c[i]) as f32),
+            ke: std::array::from_fn(|i| (k64[i] * self.e[i]) as f32),
             hav_dz: hav(zenith - self.sun_zenith) as f32,
             sin_product: (sin_t * self.sin_sun_zenith) as f32,
         }

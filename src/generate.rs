@@ -7,7 +7,7 @@
 
 use crate::aerial::{self, Albedo};
 use crate::bake::{self, ColourEncoding, Precision, PreviewSource, TextureSpec};
-use crate::colour::{Display, Tonemap, EXPOSURE_EV_LIMIT};
+use crate::colour::{check_exposure, Display, Tonemap};
 use crate::dome::{DomeMesh, DomeSpec};
 use crate::environment::{self, EnvironmentFormat, EnvironmentSpec};
 use crate::error::Error;
@@ -48,14 +48,7 @@ impl DomeSettings {
     /// Checks the combination: exposure within ±20 EV; an HDR tone map (`none`) needs a
     /// texture, since glTF keeps `COLOR_0` in [0, 1].
     pub fn check(&self) -> Result<(), ParameterError> {
-        if !(-EXPOSURE_EV_LIMIT..=EXPOSURE_EV_LIMIT).contains(&self.exposure_ev) {
-            return Err(ParameterError::new(
-                Parameter::Exposure,
-                self.exposure_ev,
-                "-20 ≤ EV ≤ 20",
-                "2^20 covers every sky from night to the sun's disc",
-            ));
-        }
+        check_exposure(self.exposure_ev)?;
         if self.tonemap == Tonemap::None && self.texture.is_none() {
             return Err(ParameterError::new(
                 Parameter::Tonemap,
@@ -185,17 +178,21 @@ pub fn provenance_of(
     baked: &Baked,
 ) -> serde_json::Map<String, serde_json::Value> {
     let mut m = provenance(sky, settings);
-    if let Some(strength) = baked.hdr_strength {
-        m.insert(
-            "hdr".into(),
-            serde_json::json!({
-                "emissive_strength": strength,
-                "unit": "kcd/m2",
-                "meaning": "sRGB-decoded emissiveTexture x emissive_strength = linear sRGB (D65) whose luminance Y is 2^exposure_ev x the sky luminance in kcd/m2",
-            }),
-        );
+    if let Some(hdr) = hdr_extras(baked) {
+        m.insert("hdr".into(), hdr);
     }
     m
+}
+
+/// The `hdr` entry of the extras for an HDR bake: how to recover absolute luminance.
+pub fn hdr_extras(baked: &Baked) -> Option<serde_json::Value> {
+    baked.hdr_strength.map(|strength| {
+        serde_json::json!({
+            "emissive_strength": strength,
+            "unit": "kcd/m2",
+            "meaning": "sRGB-decoded emissiveTexture x emissive_strength = linear sRGB (D65) whose luminance Y is 2^exposure_ev x the sky luminance in kcd/m2",
+        })
+    })
 }
 
 /// Bakes what `settings` asks for on an existing mesh (built once, reused per frame).

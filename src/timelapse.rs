@@ -432,7 +432,7 @@ pub fn run(
             return Ok(FrameStatus::Present);
         }
         let baked = generate::bake(&sky, &mesh, settings)?;
-        if let Some(hdr) = generate::provenance_of(&sky, settings, &baked).remove("hdr") {
+        if let Some(hdr) = generate::hdr_extras(&baked) {
             extras.insert("hdr".into(), hdr);
         }
         let content = generate::content(&mesh, &baked, settings, &extras);
