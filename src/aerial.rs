@@ -798,12 +798,17 @@ impl PerspectiveView {
                 "a pinhole view distorts beyond 150°",
             );
         }
-        if !(-89f64.to_radians()..=89f64.to_radians()).contains(&self.pitch)
-            || !self.heading.is_finite()
-        {
+        if !self.heading.is_finite() {
+            return bad(
+                &format!("heading {}°", self.heading.to_degrees()),
+                "any finite compass heading in degrees",
+                "the camera needs a direction to look in",
+            );
+        }
+        if !(-89f64.to_radians()..=89f64.to_radians()).contains(&self.pitch) {
             return bad(
                 &format!("pitch {}°", self.pitch.to_degrees()),
-                "-89° ≤ pitch ≤ 89°, finite heading",
+                "-89° ≤ pitch ≤ 89°",
                 "the camera's up direction is undefined looking straight up or down",
             );
         }

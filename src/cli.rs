@@ -124,7 +124,7 @@ pub struct RawArgs {
     )]
     pub terrain_height: Option<String>,
 
-    /// Seed of the procedural terrain.
+    /// Seed of the procedural terrain, any whole number 0 to 2^64 − 1.
     #[arg(long = "terrain-seed", default_value_t = 1999, value_name = "N")]
     pub terrain_seed: u64,
 
@@ -132,7 +132,7 @@ pub struct RawArgs {
     #[arg(long = "terrain-samples", default_value_t = 257, value_name = "N")]
     pub terrain_samples: u32,
 
-    /// Keep every K-th terrain sample in each direction (1 = all).
+    /// Keep every K-th terrain sample in each direction, 1 to 65536 (1 = all).
     #[arg(long, default_value_t = 1, value_name = "K")]
     pub decimate: u32,
 
@@ -149,8 +149,8 @@ pub struct RawArgs {
     #[arg(long = "no-aerial-perspective")]
     pub no_aerial_perspective: bool,
 
-    /// Compass heading of the terrain preview's camera, degrees [default: away from the
-    /// sun, its azimuth + 180].
+    /// Compass heading of the terrain preview's camera, degrees, any finite value
+    /// [default: away from the sun, its azimuth + 180].
     #[arg(long = "view-heading", value_name = "DEG", allow_hyphen_values = true)]
     pub view_heading: Option<f64>,
 

@@ -184,6 +184,17 @@ fn heightmap_terrain_loads_and_bad_terrain_input_is_refused() {
         (
             &[
                 "--terrain",
+                "--view-heading",
+                "nan",
+                "--preview",
+                "p.png",
+                "x.glb",
+            ],
+            "--view-heading heading NaN",
+        ),
+        (
+            &[
+                "--terrain",
                 "--tonemap",
                 "none",
                 "--texture",
