@@ -56,6 +56,10 @@ pub enum Parameter {
     UtcOffset,
     /// Which part of a sequence a run renders.
     Shard,
+    /// The keyframes of an animated sequence.
+    Animate,
+    /// Seconds of animation per hour of sky time.
+    AnimateRate,
     /// Side of the terrain square, metres.
     TerrainSize,
     /// The terrain's height range `[h_min, h_max]`, metres.
@@ -117,6 +121,8 @@ impl fmt::Display for Parameter {
             Parameter::Step => "time step (s)",
             Parameter::UtcOffset => "UTC offset",
             Parameter::Shard => "shard",
+            Parameter::Animate => "animated keyframes",
+            Parameter::AnimateRate => "animation rate (s per hour)",
             Parameter::TerrainSize => "terrain size (m)",
             Parameter::TerrainHeightRange => "terrain height range (m)",
             Parameter::Decimate => "terrain decimation",

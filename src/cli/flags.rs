@@ -378,6 +378,25 @@ pub struct TimelapseFlags {
     #[arg(long)]
     pub night: bool,
 
+    /// Also write the whole sequence as one animated .glb: one dome whose COLOR_0 is the
+    /// first keyframe, one morph target per further keyframe, and an animation "day"
+    /// (LINEAR morph weights, and the sun node's rotation with --sun-light). Alone it
+    /// writes only this file; add --out-dir to write the frame folder as well. At most
+    /// 225 keyframes; no --texture (glTF cannot morph an image), --sun-disc or --shard.
+    #[arg(long, value_name = "FILE.glb")]
+    pub animate: Option<PathBuf>,
+
+    /// Seconds of animation per hour of sky time for --animate, 0.01 to 3600 (3600 =
+    /// real time); local time at animation time t is the first keyframe's + t x 3600 /
+    /// rate seconds.
+    #[arg(long = "animate-rate", default_value_t = 1.0, value_name = "S_PER_HOUR", value_parser = num::<f64>)]
+    pub animate_rate: f64,
+
+    /// How --animate stores each keyframe's COLOR_0 displacement: snorm16 (normalized
+    /// signed short, 8 bytes a vertex, error <= 1.5e-5) or float (12 bytes, exact).
+    #[arg(long = "animate-encoding", default_value = "snorm16", value_parser = ["snorm16", "float"])]
+    pub animate_encoding: String,
+
     #[command(flatten)]
     pub dome: DomeFlags,
 }

@@ -44,6 +44,10 @@ pub struct TimelapseArgs {
     pub model: Model,
     pub settings: DomeSettings,
     pub options: timelapse::RunOptions,
+    /// Write the frame folder (false when `--animate` is given without `--out-dir`).
+    pub write_frames: bool,
+    /// `--animate`: the sequence as one animated file.
+    pub animate: Option<timelapse::animate::AnimateOptions>,
 }
 
 /// What to run.
@@ -90,6 +94,8 @@ fn flag(p: Parameter) -> &'static str {
         Parameter::Step => "--step",
         Parameter::UtcOffset => "--utc-offset",
         Parameter::Shard => "--shard",
+        Parameter::Animate => "--animate",
+        Parameter::AnimateRate => "--animate-rate",
         Parameter::Altitude => "--altitude",
         Parameter::Ozone => "--ozone",
         Parameter::ScatteringOrders => "--scattering-orders",

@@ -94,15 +94,33 @@ pub(super) fn validate_timelapse(
         }
         None => timelapse::Shard::default(),
     };
+    let animate = match &t.animate {
+        None => {
+            for (id, name) in [
+                ("animate_rate", "--animate-rate"),
+                ("animate_encoding", "--animate-encoding"),
+            ] {
+                if typed(m, id) {
+                    return Err(format!("{name} has no effect without --animate FILE.glb"));
+                }
+            }
+            None
+        }
+        Some(path) => Some(validate_animate(&t, path, &sequence, &model, &settings)?),
+    };
+    let write_frames = animate.is_none() || typed(m, "out_dir");
+    if animate.is_some() && !write_frames && t.resume {
+        return Err("--resume keeps frames in --out-dir, and --animate alone writes no frames: add --out-dir DIR to write (and resume) the frame folder too".into());
+    }
     // Checked here, created only when the run starts: validation has no side effects.
     let out_dir = t.out_dir;
-    if out_dir.exists() && !out_dir.is_dir() {
+    if write_frames && out_dir.exists() && !out_dir.is_dir() {
         return Err(format!(
             "--out-dir {}: exists and is not a folder; give a folder for the frames",
             out_dir.display()
         ));
     }
-    if !out_dir.exists() {
+    if write_frames && !out_dir.exists() {
         let parent = domegen::export::stage::parent_dir(&out_dir);
         if !parent.is_dir() {
             return Err(format!(
@@ -127,17 +145,84 @@ pub(super) fn validate_timelapse(
             night: t.night,
             overwrite: t.overwrite,
         },
+        write_frames,
+        animate,
+    })
+}
+
+/// `--animate`: refuses what an animated file cannot hold, before any work.
+fn validate_animate(
+    t: &TimelapseFlags,
+    path: &std::path::Path,
+    sequence: &timelapse::Sequence,
+    model: &Model,
+    settings: &DomeSettings,
+) -> Result<timelapse::animate::AnimateOptions, String> {
+    use domegen::export::glb::animated::MorphEncoding;
+    if t.shard.is_some() {
+        return Err("--shard splits the frames between runs, and --animate needs every keyframe in one file: leave out --shard (shard the frame folder in separate runs without --animate)".into());
+    }
+    if settings.texture.is_some() {
+        return Err("--animate with --texture: glTF cannot morph an image (morph targets carry vertex attributes only); a textured time-lapse is the frame folder (--out-dir without --animate)".into());
+    }
+    if t.dome.sun_disc {
+        return Err("--animate with --sun-disc: the disc moves across the sky, and morphing colours would fade it between positions rather than move it; use --sun-light, or the frame folder for the disc".into());
+    }
+    check_extension("--animate", path, &["glb"])?;
+    timelapse::animate::check_rate(t.animate_rate).map_err(|e| usage(&e))?;
+    domegen::export::stage::check_output_path(path).map_err(|e| format!("--animate {e}"))?;
+    timelapse::animate::keyframe_frames(sequence, model, t.night).map_err(|e| match e {
+        Error::Parameter(p) => usage(&p),
+        other => other.to_string(),
+    })?;
+    Ok(timelapse::animate::AnimateOptions {
+        path: path.to_path_buf(),
+        rate_s_per_hour: t.animate_rate,
+        morph_encoding: match t.animate_encoding.as_str() {
+            "float" => MorphEncoding::Float,
+            _ => MorphEncoding::Snorm16,
+        },
+        sun_light: t.dome.sun_light,
+        night: t.night,
+        threads: t.jobs,
     })
 }
 
 pub(super) fn run_timelapse(t: &TimelapseArgs) -> Result<String, Error> {
-    use timelapse::FrameStatus as S;
-    if !t.options.out_dir.is_dir() {
+    if t.write_frames && !t.options.out_dir.is_dir() {
         std::fs::create_dir(&t.options.out_dir).map_err(|source| Error::Io {
             context: format!("creating --out-dir {}", t.options.out_dir.display()),
             source,
         })?;
     }
+    let mut lines = Vec::new();
+    if t.write_frames {
+        lines.push(run_frames(t)?);
+    }
+    if let Some(a) = &t.animate {
+        let r = timelapse::animate::write_animation(&t.sequence, &t.model, &t.settings, a)?;
+        let mut line = format!(
+            "wrote {} ({} keyframes, {} bytes, {} bytes per keyframe, {} displacements) in {:.2} s",
+            r.path.display(),
+            r.frames.len(),
+            r.bytes,
+            r.bytes_per_keyframe,
+            a.morph_encoding.name(),
+            r.elapsed.as_secs_f64()
+        );
+        if !r.gaps.is_empty() {
+            line.push_str(&format!(
+                "; note: {} run(s) of frames with the sun beyond the model are left out and the colours blend across them (--night fills them)",
+                r.gaps.len()
+            ));
+        }
+        lines.push(line);
+    }
+    Ok(lines.join("\n"))
+}
+
+fn run_frames(t: &TimelapseArgs) -> Result<String, Error> {
+    use timelapse::FrameStatus as S;
     let r = timelapse::run(&t.sequence, &t.model, &t.settings, &t.options)?;
     Ok(format!(
         "wrote {} of {} frames to {} in {:.2} s ({} kept, {} below the horizon, {} left to other shards); manifest {}",

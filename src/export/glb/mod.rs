@@ -17,6 +17,7 @@
 //!   `emissiveTexture` scaled by `KHR_materials_emissive_strength`, again without
 //!   `COLOR_0`.
 
+pub mod animated;
 pub mod sun;
 mod verify;
 
@@ -156,6 +157,43 @@ fn f32_bytes(v: &[[f32; 3]]) -> Vec<u8> {
 
 /// Encodes the dome as a `.glb` byte vector.
 pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
+    let built = build(content)?;
+    let json_text = json::serialize::to_string(&built.finish()).map_err(|e| e.to_string())?;
+    Ok(glb_container(json_text.as_bytes(), &built.bin.data))
+}
+
+/// A dome document under construction: the JSON root (the dome is mesh 0 on node 0)
+/// and its binary buffer, whose views are not yet in the root ([`Built::finish`] puts
+/// them there). [`animated`] adds morph targets and an animation before finishing.
+struct Built {
+    root: json::Root,
+    bin: BinBuilder,
+}
+
+impl Built {
+    /// Pads the buffer, declares it and its views in the root, and returns the root.
+    fn finish(&self) -> json::Root {
+        let mut root = self.root.clone();
+        let len = self.bin.data.len().next_multiple_of(4);
+        root.buffers.push(json::Buffer {
+            byte_length: USize64::from(len),
+            name: None,
+            uri: None,
+            extensions: None,
+            extras: Default::default(),
+        });
+        root.buffer_views = self.bin.views.clone();
+        root
+    }
+
+    /// Adds an accessor to the root.
+    fn accessor(&mut self, a: json::Accessor) -> json::Index<json::Accessor> {
+        self.root.push(a)
+    }
+}
+
+/// Builds the dome's document (see [`encode`]).
+fn build(content: &DomeContent<'_>) -> Result<Built, String> {
     use json::accessor::{ComponentType as C, Type as T};
     use json::buffer::Target;
     let mesh = content.mesh;
@@ -373,17 +411,6 @@ pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
     };
     let dome_material = root.push(dome_material);
     root.accessors = accessors;
-    while !bin.data.len().is_multiple_of(4) {
-        bin.data.push(0);
-    }
-    root.buffers.push(json::Buffer {
-        byte_length: USize64::from(bin.data.len()),
-        name: None,
-        uri: None,
-        extensions: None,
-        extras: Default::default(),
-    });
-    root.buffer_views = std::mem::take(&mut bin.views);
     let extras = serde_json::value::to_raw_value(content.extras).map_err(|e| e.to_string())?;
     let mesh_index = root.push(json::Mesh {
         extensions: None,
@@ -459,8 +486,7 @@ pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
         nodes,
     });
     root.scene = Some(scene);
-    let json_text = json::serialize::to_string(&root).map_err(|e| e.to_string())?;
-    Ok(glb_container(json_text.as_bytes(), &bin.data))
+    Ok(Built { root, bin })
 }
 
 /// A single-sided, opaque, rough dielectric material.

@@ -9,6 +9,16 @@ use super::*;
 pub fn verify(bytes: &[u8], content: &DomeContent<'_>) -> Result<(), String> {
     let (doc, buffers, images) =
         gltf::import_slice(bytes).map_err(|e| format!("gltf import: {e}"))?;
+    verify_document(&doc, &buffers, &images, content)
+}
+
+/// [`verify`] of a document already imported.
+pub(super) fn verify_document(
+    doc: &gltf::Document,
+    buffers: &[gltf::buffer::Data],
+    images: &[gltf::image::Data],
+    content: &DomeContent<'_>,
+) -> Result<(), String> {
     let mesh = content.mesh;
     let n = mesh.vertex_count();
     let want_meshes = 1 + content.terrain.is_some() as usize + content.sun_disc.is_some() as usize;
@@ -27,17 +37,17 @@ pub fn verify(bytes: &[u8], content: &DomeContent<'_>) -> Result<(), String> {
         }
     }
     match &content.sun_light {
-        Some(light) => sun::verify_light(&doc, light)?,
+        Some(light) => sun::verify_light(doc, light)?,
         None if doc.lights().is_some_and(|mut l| l.next().is_some()) => {
             return Err("the file has a light that was not asked for".into())
         }
         None => {}
     }
     if let Some(t) = &content.terrain {
-        verify_coloured_mesh(&doc, &buffers, "terrain", t, Facing::Up)?;
+        verify_coloured_mesh(doc, buffers, "terrain", t, Facing::Up)?;
     }
     if let Some(d) = &content.sun_disc {
-        verify_coloured_mesh(&doc, &buffers, "sun_disc", d, Facing::Centre)?;
+        verify_coloured_mesh(doc, buffers, "sun_disc", d, Facing::Centre)?;
     }
     let gmesh = doc.meshes().next().expect("one mesh");
     let extras: serde_json::Value = gmesh

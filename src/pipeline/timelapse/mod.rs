@@ -44,6 +44,7 @@ use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+pub mod animate;
 mod folder;
 mod sequence;
 
