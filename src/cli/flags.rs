@@ -389,7 +389,7 @@ pub struct TimelapseFlags {
     /// Seconds of animation per hour of sky time for --animate, 0.01 to 3600 (3600 =
     /// real time); local time at animation time t is the first keyframe's + t x 3600 /
     /// rate seconds.
-    #[arg(long = "animate-rate", default_value_t = 1.0, value_name = "S_PER_HOUR", value_parser = num::<f64>)]
+    #[arg(long = "animate-rate", default_value_t = 1.0, value_name = "S_PER_HOUR", allow_hyphen_values = true, value_parser = num::<f64>)]
     pub animate_rate: f64,
 
     /// How --animate stores each keyframe's COLOR_0 displacement: snorm16 (normalized
