@@ -286,10 +286,15 @@ pub fn write_animation(
             .iter()
             .zip(&times)
             .map(|(k, t)| {
+                let horizontal = k
+                    .light
+                    .as_ref()
+                    .and_then(|l| l.extras.get("horizontal_illuminance_lux").cloned());
                 serde_json::json!({
                     "time_s": t,
                     "illuminance_lux": k.light.as_ref().map_or(0.0, |l| l.illuminance_lux),
                     "colour": k.light.as_ref().map_or([1.0; 3], |l| l.colour),
+                    "sky_horizontal_illuminance_lux": horizontal,
                 })
             })
             .collect();
