@@ -141,7 +141,7 @@ fn main() {
             keyframes: &keyframes,
             times_s: &times,
             morph_encoding: encoding,
-            sun_rotations: None,
+            sun: None,
         };
         let mut bytes = Vec::new();
         enc_ms.push(median_ms(runs, || {

@@ -197,6 +197,31 @@ impl Glb {
         )
     }
 
+    /// The `KHR_animation_pointer` channel on `pointer`: its output values.
+    fn pointer(&self, pointer: &str) -> Vec<f32> {
+        let anim = &self.json["animations"][0];
+        let ch = anim["channels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["target"]["extensions"]["KHR_animation_pointer"]["pointer"] == pointer)
+            .unwrap_or_else(|| panic!("no channel on {pointer}"));
+        let s = &anim["samplers"][ch["sampler"].as_u64().unwrap() as usize];
+        self.floats(s["output"].as_u64().unwrap()).0
+    }
+
+    /// The file's light: (intensity, colour).
+    fn light(&self) -> (f32, Vec<f32>) {
+        let l = &self.json["extensions"]["KHR_lights_punctual"]["lights"][0];
+        let colour = l["color"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap() as f32)
+            .collect();
+        (l["intensity"].as_f64().unwrap() as f32, colour)
+    }
+
     fn sun_rotation(&self) -> [f32; 4] {
         let node = self.json["nodes"]
             .as_array()
@@ -276,6 +301,18 @@ fn check_against_frames(dir: &Path, anim: &str, tolerance: f32) -> usize {
             &rotations[4 * k..4 * k + 4],
             &frame_sun[..],
             "keyframe {k}: the sun's rotation is the frame's"
+        );
+        let (lux, colour) = file.light();
+        let intensities = glb.pointer("/extensions/KHR_lights_punctual/lights/0/intensity");
+        let colours = glb.pointer("/extensions/KHR_lights_punctual/lights/0/color");
+        assert_eq!(
+            intensities[k], lux,
+            "keyframe {k}: the light's intensity is the frame's"
+        );
+        assert_eq!(
+            &colours[3 * k..3 * k + 3],
+            &colour[..],
+            "keyframe {k}: the light's colour"
         );
     }
     keys.len()

@@ -12,11 +12,17 @@
 //!   keyframes k and k + 1 at fraction s the colour is (1 − s)·C_k + s·C_{k+1}, their
 //!   linear blend;
 //! - with a sun light, a LINEAR `rotation` channel on the `sun` node (glTF interpolates
-//!   rotations by slerp), its quaternions per keyframe.
+//!   rotations by slerp), its quaternions per keyframe; and the light's `intensity` (lux)
+//!   and `color` per keyframe as two LINEAR `KHR_animation_pointer` channels
+//!   (`/extensions/KHR_lights_punctual/lights/0/intensity`, `.../color`), which clients
+//!   without that extension skip (three.js r187's GLTFLoader ignores channels without a
+//!   target node; Blender 5.0's importer reads them).
 //!
-//! `gltf-json` 1.4 models morph targets with POSITION/NORMAL/TANGENT only, so the
-//! targets' `COLOR_0` are written into the JSON after serialising, and the read-back
-//! check reads them from the JSON chunk and their accessors through the `gltf` crate.
+//! `gltf` 1.4 knows neither `COLOR_0` in morph targets nor `KHR_animation_pointer`: both
+//! are written into the JSON after serialising, and the read-back check imports a copy
+//! without the pointer channels through the `gltf` crate, then reads the targets and the
+//! pointer channels from the JSON chunk and their accessors through the imported document.
+//!
 
 use super::*;
 
@@ -89,9 +95,29 @@ pub struct AnimatedContent<'a> {
     pub times_s: &'a [f32],
     /// How the displacements are stored.
     pub morph_encoding: MorphEncoding,
-    /// With a sun light: its node rotation (x, y, z, w) at each keyframe.
-    pub sun_rotations: Option<&'a [[f32; 4]]>,
+    /// With a sun light (`base.sun_light`): the light at each keyframe.
+    pub sun: Option<SunKeyframes<'a>>,
 }
+
+/// The sun light at each keyframe.
+#[derive(Debug, Clone, Copy)]
+pub struct SunKeyframes<'a> {
+    /// The `sun` node's rotation (x, y, z, w): its −Z from the sun into the scene.
+    pub rotations: &'a [[f32; 4]],
+    /// Direct normal illuminance, lux (0 with the sun below the horizon).
+    pub intensities_lux: &'a [f32],
+    /// Linear Rec. 709 colour, largest channel 1.
+    pub colours: &'a [[f32; 3]],
+}
+
+/// The extension that animates the light's intensity and colour.
+pub const ANIMATION_POINTER: &str = "KHR_animation_pointer";
+
+/// The JSON pointers of the sun light's animated properties (the file's only light).
+pub const LIGHT_POINTERS: [&str; 2] = [
+    "/extensions/KHR_lights_punctual/lights/0/intensity",
+    "/extensions/KHR_lights_punctual/lights/0/color",
+];
 
 /// The animation's name.
 pub const ANIMATION_NAME: &str = "day";
@@ -146,10 +172,14 @@ fn check_shape(content: &AnimatedContent<'_>) -> Result<(), String> {
     if !content.times_s.windows(2).all(|w| w[0] < w[1]) || !content.times_s[0].is_finite() {
         return Err("keyframe times are not strictly increasing".into());
     }
-    match (content.sun_rotations, &content.base.sun_light) {
-        (Some(r), Some(_)) if r.len() == k => Ok(()),
+    match (content.sun, &content.base.sun_light) {
+        (Some(s), Some(_))
+            if s.rotations.len() == k && s.intensities_lux.len() == k && s.colours.len() == k =>
+        {
+            Ok(())
+        }
         (None, None) => Ok(()),
-        _ => Err("a sun light needs one rotation per keyframe, and rotations a light".into()),
+        _ => Err("a sun light needs its rotation, intensity and colour per keyframe".into()),
     }
 }
 
@@ -219,14 +249,16 @@ pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String>
     };
     let mut samplers = vec![sampler(output)];
     let mut channels = vec![channel(0, 0, json::animation::Property::MorphTargetWeights)];
-    if let Some(rotations) = content.sun_rotations {
-        let bytes: Vec<u8> = rotations
-            .iter()
-            .flatten()
-            .flat_map(|v| v.to_le_bytes())
-            .collect();
-        let view = built.bin.push(&bytes, None, None);
-        let out = built.accessor(accessor(view, k, C::F32, T::Vec4, false, None));
+    let mut pointer_outputs = Vec::new();
+    if let Some(sun) = content.sun {
+        let vector = |built: &mut Built, values: Vec<f32>, ty| {
+            let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+            let view = built.bin.push(&bytes, None, None);
+            built.accessor(accessor(view, k, C::F32, ty, false, None))
+        };
+        let out = vector(&mut built, sun.rotations.concat(), T::Vec4);
+        pointer_outputs.push(vector(&mut built, sun.intensities_lux.to_vec(), T::Scalar));
+        pointer_outputs.push(vector(&mut built, sun.colours.concat(), T::Vec3));
         samplers.push(sampler(out));
         let sun = built
             .root
@@ -250,6 +282,30 @@ pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String>
         .iter()
         .map(|a| serde_json::json!({ "COLOR_0": a.value() }))
         .collect();
+    if !pointer_outputs.is_empty() {
+        let anim = &mut value["animations"][0];
+        for (pointer, output) in LIGHT_POINTERS.iter().zip(&pointer_outputs) {
+            let samplers = anim["samplers"].as_array_mut().ok_or("no samplers")?;
+            samplers.push(serde_json::json!({
+                "input": input.value(), "output": output.value(), "interpolation": "LINEAR"
+            }));
+            let sampler = samplers.len() - 1;
+            anim["channels"]
+                .as_array_mut()
+                .ok_or("no channels")?
+                .push(serde_json::json!({
+                    "sampler": sampler,
+                    "target": {
+                        "path": "pointer",
+                        "extensions": { ANIMATION_POINTER: { "pointer": pointer } }
+                    }
+                }));
+        }
+        value["extensionsUsed"]
+            .as_array_mut()
+            .ok_or("no extensionsUsed")?
+            .push(ANIMATION_POINTER.into());
+    }
     let json_text = serde_json::to_string(&value).map_err(|e| e.to_string())?;
     Ok(glb_container(json_text.as_bytes(), &built.bin.data))
 }
@@ -261,8 +317,17 @@ pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String>
 /// targets values, one-hot) and the sun's rotations.
 pub fn verify_animated(bytes: &[u8], content: &AnimatedContent<'_>) -> Result<(), String> {
     check_shape(content)?;
-    let (doc, buffers, images) =
-        gltf::import_slice(bytes).map_err(|e| format!("gltf import: {e}"))?;
+    let chunk = json_chunk(bytes).ok_or("no JSON chunk")?;
+    let value: serde_json::Value = serde_json::from_slice(chunk).map_err(|e| e.to_string())?;
+    let pointers = pointer_channels(&value);
+    let (doc, buffers, images) = {
+        let core = if pointers.is_empty() {
+            bytes.to_vec()
+        } else {
+            without_pointer_channels(&value, bytes)?
+        };
+        gltf::import_slice(&core).map_err(|e| format!("gltf import: {e}"))?
+    };
     verify::verify_document(&doc, &buffers, &images, &content.base)?;
     let k = content.keyframes.len();
     let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(|d| &d.0[..]);
@@ -280,8 +345,6 @@ pub fn verify_animated(bytes: &[u8], content: &AnimatedContent<'_>) -> Result<()
         ));
     }
     // The targets' COLOR_0 from the JSON chunk: gltf-json's typed root drops them.
-    let chunk = json_chunk(bytes).ok_or("no JSON chunk")?;
-    let value: serde_json::Value = serde_json::from_slice(chunk).map_err(|e| e.to_string())?;
     let listed = value["meshes"][0]["primitives"][0]["targets"]
         .as_array()
         .ok_or("the dome has no morph targets")?;
@@ -338,7 +401,7 @@ pub fn verify_animated(bytes: &[u8], content: &AnimatedContent<'_>) -> Result<()
     if anims.len() != 1 || anims[0].name() != Some(ANIMATION_NAME) {
         return Err(format!("expected one animation named {ANIMATION_NAME}"));
     }
-    let want_channels = 1 + content.sun_rotations.is_some() as usize;
+    let want_channels = 1 + content.sun.is_some() as usize;
     if anims[0].channels().count() != want_channels {
         return Err(format!("expected {want_channels} animation channel(s)"));
     }
@@ -372,11 +435,116 @@ pub fn verify_animated(bytes: &[u8], content: &AnimatedContent<'_>) -> Result<()
             }
             (gltf::animation::util::ReadOutputs::Rotations(r), Some("sun")) => {
                 let r: Vec<[f32; 4]> = r.into_f32().collect();
-                if Some(&r[..]) != content.sun_rotations {
+                if Some(&r[..]) != content.sun.map(|s| s.rotations) {
                     return Err("the sun's rotations differ".into());
                 }
             }
             (_, name) => return Err(format!("an unexpected channel on node {name:?}")),
+        }
+    }
+    verify_pointer_channels(&value, &pointers, &doc, &buffers, content)
+}
+
+/// The `KHR_animation_pointer` channels of animation 0: (channel index, pointer).
+fn pointer_channels(value: &serde_json::Value) -> Vec<(usize, String)> {
+    value["animations"][0]["channels"]
+        .as_array()
+        .map(|channels| {
+            channels
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c["target"]["path"] == "pointer")
+                .map(|(i, c)| {
+                    let p = &c["target"]["extensions"][ANIMATION_POINTER]["pointer"];
+                    (i, p.as_str().unwrap_or_default().to_string())
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// The same GLB with the pointer channels (and their samplers, which are last) taken
+/// out of the JSON, for the `gltf` crate, which does not know the extension.
+fn without_pointer_channels(value: &serde_json::Value, bytes: &[u8]) -> Result<Vec<u8>, String> {
+    let mut v = value.clone();
+    let anim = &mut v["animations"][0];
+    let channels = anim["channels"].as_array_mut().ok_or("no channels")?;
+    channels.retain(|c| c["target"]["path"] != "pointer");
+    let keep = channels.len();
+    anim["samplers"]
+        .as_array_mut()
+        .ok_or("no samplers")?
+        .truncate(keep);
+    if let Some(used) = v["extensionsUsed"].as_array_mut() {
+        used.retain(|e| e != ANIMATION_POINTER);
+    }
+    let text = serde_json::to_vec(&v).map_err(|e| e.to_string())?;
+    let json_len = u32::from_le_bytes(bytes[12..16].try_into().map_err(|_| "short GLB")?);
+    let bin = bytes
+        .get(20 + json_len as usize + 8..)
+        .ok_or("the GLB has no BIN chunk")?;
+    Ok(glb_container(&text, bin))
+}
+
+/// Checks the sun light's pointer channels: intensity then colour, LINEAR, the keyframe
+/// times as input, and the intensities and colours meant, exactly.
+fn verify_pointer_channels(
+    value: &serde_json::Value,
+    pointers: &[(usize, String)],
+    doc: &gltf::Document,
+    buffers: &[gltf::buffer::Data],
+    content: &AnimatedContent<'_>,
+) -> Result<(), String> {
+    let Some(sun) = content.sun else {
+        return match pointers.is_empty() {
+            true => Ok(()),
+            false => Err("pointer channels without a sun light".into()),
+        };
+    };
+    let names: Vec<&str> = pointers.iter().map(|(_, p)| p.as_str()).collect();
+    if names != LIGHT_POINTERS {
+        return Err(format!("the light's pointer channels are {names:?}"));
+    }
+    if !value["extensionsUsed"]
+        .as_array()
+        .is_some_and(|u| u.iter().any(|e| e == ANIMATION_POINTER))
+    {
+        return Err(format!("{ANIMATION_POINTER} is not in extensionsUsed"));
+    }
+    let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(|d| &d.0[..]);
+    let anim = &value["animations"][0];
+    let read = |index: &serde_json::Value| -> Result<Vec<f32>, String> {
+        let a = index
+            .as_u64()
+            .and_then(|i| doc.accessors().nth(i as usize))
+            .ok_or("a pointer sampler's accessor is missing")?;
+        if a.data_type() != gltf::accessor::DataType::F32 {
+            return Err("a pointer sampler's accessor is not float".into());
+        }
+        Ok(match a.dimensions() {
+            gltf::accessor::Dimensions::Scalar => gltf::accessor::Iter::<f32>::new(a, data)
+                .ok_or("unreadable accessor")?
+                .collect(),
+            gltf::accessor::Dimensions::Vec3 => gltf::accessor::Iter::<[f32; 3]>::new(a, data)
+                .ok_or("unreadable accessor")?
+                .flatten()
+                .collect(),
+            d => return Err(format!("a pointer sampler's accessor is {d:?}")),
+        })
+    };
+    let wants = [sun.intensities_lux.to_vec(), sun.colours.concat()];
+    for ((channel, pointer), want) in pointers.iter().zip(wants) {
+        let s = &anim["samplers"][anim["channels"][*channel]["sampler"]
+            .as_u64()
+            .ok_or("a pointer channel has no sampler")? as usize];
+        if s["interpolation"] != "LINEAR" {
+            return Err(format!("{pointer}: not LINEAR"));
+        }
+        if read(&s["input"])? != content.times_s {
+            return Err(format!("{pointer}: the times differ from the keyframes'"));
+        }
+        if read(&s["output"])? != want {
+            return Err(format!("{pointer}: the values differ from those meant"));
         }
     }
     Ok(())

@@ -20,13 +20,15 @@
 //!   uniform vectors (`MAX_VERTEX_UNIFORM_VECTORS`), of which three.js's own matrices
 //!   and the morph bookkeeping take about 26. 224 targets leave that room on every
 //!   conforming device.
-//! - **Sun light**: the `sun` node's rotation is animated with the keyframes; its
-//!   intensity and colour per keyframe are in the node's extras (`keyframes`), since core
-//!   glTF cannot animate a light's intensity.
+//! - **Sun light**: the `sun` node's rotation is animated with the keyframes (core glTF),
+//!   and the light's intensity and colour through `KHR_animation_pointer`; the node's
+//!   extras list them per keyframe too (`keyframes`), for clients without that extension.
+//!   With the sun below the horizon the intensity is 0 and the colour holds the nearest
+//!   lit keyframe's.
 
 use super::{frame_extras, frame_sky, Sequence};
 use crate::error::{Error, Parameter, ParameterError};
-use crate::export::glb::animated::{self, AnimatedContent, MorphEncoding};
+use crate::export::glb::animated::{self, AnimatedContent, MorphEncoding, SunKeyframes};
 use crate::export::glb::{self, sun::rotation_toward, SunLightContent};
 use crate::export::stage::{self, Transaction};
 use crate::geometry::dome::DomeMesh;
@@ -77,7 +79,7 @@ pub struct AnimationSummary {
     /// File size, bytes.
     pub bytes: usize,
     /// The morph target's share of the file per keyframe, bytes: displacements, plus
-    /// the keyframe's time, weights row and (with a light) rotation.
+    /// the keyframe's time, weights row and (with a light) rotation, intensity, colour.
     pub bytes_per_keyframe: usize,
     /// Wall time.
     pub elapsed: Duration,
@@ -179,6 +181,23 @@ struct Keyframe {
     light: Option<SunLightNode>,
     direction: [f64; 3],
     sky_name: &'static str,
+}
+
+/// The light's colour per keyframe: its own when lit, else the nearest lit keyframe's
+/// (the earlier one on a tie), white when none is lit.
+fn held_colours(keys: &[Keyframe]) -> Vec<[f32; 3]> {
+    let lit: Vec<(usize, [f32; 3])> = keys
+        .iter()
+        .enumerate()
+        .filter_map(|(i, k)| k.light.as_ref().map(|l| (i, l.colour)))
+        .collect();
+    (0..keys.len())
+        .map(|i| {
+            lit.iter()
+                .min_by_key(|(j, _)| j.abs_diff(i))
+                .map_or([1.0; 3], |&(_, c)| c)
+        })
+        .collect()
 }
 
 /// Writes `sequence` as one animated dome (see the module docs), read back and verified.
@@ -301,15 +320,20 @@ pub fn write_animation(
         e.insert("keyframes".into(), per_key.into());
         e.insert(
             "animated".into(),
-            "rotation (channel of animation day); intensity and colour per keyframe are listed here, core glTF cannot animate them".into(),
+            "animation day: the node's rotation (core glTF), and the light's intensity and colour (KHR_animation_pointer, read by clients that support it); the same values per keyframe are listed here".into(),
         );
         (Some(e), first_light.cloned())
     } else {
         (None, None)
     };
-    let rotations: Option<Vec<[f32; 4]>> = options
-        .sun_light
-        .then(|| keys.iter().map(|k| rotation_toward(k.direction)).collect());
+    let rotations: Vec<[f32; 4]> = keys.iter().map(|k| rotation_toward(k.direction)).collect();
+    let intensities: Vec<f32> = keys
+        .iter()
+        .map(|k| k.light.as_ref().map_or(0.0, |l| l.illuminance_lux as f32))
+        .collect();
+    // Below the horizon the light is off (intensity 0); its colour holds the nearest lit
+    // keyframe's so that the blend into the dark does not pass through white.
+    let colours = held_colours(&keys);
     let keyframes: Vec<Vec<[f32; 3]>> = keys.into_iter().map(|k| k.colours).collect();
 
     let sun_light = light_extras.as_ref().map(|e| SunLightContent {
@@ -335,7 +359,11 @@ pub fn write_animation(
         keyframes: &keyframes,
         times_s: &times_s,
         morph_encoding: options.morph_encoding,
-        sun_rotations: rotations.as_deref(),
+        sun: options.sun_light.then_some(SunKeyframes {
+            rotations: &rotations,
+            intensities_lux: &intensities,
+            colours: &colours,
+        }),
     };
     let bytes = animated::encode_animated(&content).map_err(Error::Encode)?;
     let mut tx = Transaction::new();
@@ -347,7 +375,7 @@ pub fn write_animation(
     let bytes_per_keyframe = mesh.vertex_count() * options.morph_encoding.bytes_per_vertex()
         + 4
         + 4 * targets
-        + if options.sun_light { 16 } else { 0 };
+        + if options.sun_light { 16 + 4 + 12 } else { 0 };
     Ok(AnimationSummary {
         path: options.path.clone(),
         frames,
