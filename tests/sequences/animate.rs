@@ -116,7 +116,6 @@ impl Glb {
     /// Accessor `i` as decoded floats, `components` per element.
     fn floats(&self, i: u64) -> (Vec<f32>, usize) {
         let a = &self.json["accessors"][i as usize];
-        let view = &self.json["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
         let comps = match a["type"].as_str().unwrap() {
             "SCALAR" => 1,
             "VEC2" => 2,
@@ -124,6 +123,11 @@ impl Glb {
             "VEC4" => 4,
             t => panic!("accessor type {t}"),
         };
+        let count = a["count"].as_u64().unwrap() as usize;
+        if a.get("bufferView").is_none() {
+            assert!(a.get("sparse").is_none());
+            return (vec![0.0; count * comps], comps); // glTF 2.0 §3.6.2.1: all zeros
+        }
         let normalized = a["normalized"].as_bool().unwrap_or(false);
         let (size, decode): (usize, Decoder) = match a["componentType"].as_u64().unwrap() {
             5126 => (4, Box::new(|s| f32::from_le_bytes(s.try_into().unwrap()))),
@@ -140,12 +144,12 @@ impl Glb {
             5121 if normalized => (1, Box::new(|s| s[0] as f32 / 255.0)),
             c => panic!("component type {c} (normalized {normalized})"),
         };
+        let view = &self.json["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
         let start = view["byteOffset"].as_u64().unwrap_or(0) as usize
             + a["byteOffset"].as_u64().unwrap_or(0) as usize;
         let stride = view["byteStride"]
             .as_u64()
             .map_or(size * comps, |s| s as usize);
-        let count = a["count"].as_u64().unwrap() as usize;
         let mut out = Vec::with_capacity(count * comps);
         for e in 0..count {
             for c in 0..comps {
@@ -169,6 +173,10 @@ impl Glb {
         self.primitive()["targets"]
             .as_array()
             .map(|t| {
+                for target in t {
+                    let (p, _) = self.floats(target["POSITION"].as_u64().expect("POSITION"));
+                    assert!(p.iter().all(|&v| v == 0.0), "zero POSITION displacements");
+                }
                 t.iter()
                     .map(|t| self.floats(t["COLOR_0"].as_u64().unwrap()).0)
                     .collect()

@@ -6,7 +6,9 @@
 //! - the dome of the first keyframe, exactly as a single frame (its `COLOR_0` in the
 //!   frame's colour encoding);
 //! - one morph target per further keyframe: that keyframe's `COLOR_0` minus the base
-//!   `COLOR_0` as stored (decoded), so base + delta is the keyframe's stored colour;
+//!   `COLOR_0` as stored (decoded), so base + delta is the keyframe's stored colour, and
+//!   a zero `POSITION` displacement (one accessor of zeros shared by every target),
+//!   without which three.js (r187) cannot compile its shader for colour morphs;
 //! - one animation, `day`: a LINEAR `weights` channel on the dome node whose output at
 //!   keyframe k is the unit vector of target k − 1 (all zeros at keyframe 0). Between
 //!   keyframes k and k + 1 at fraction s the colour is (1 − s)·C_k + s·C_{k+1}, their
@@ -215,6 +217,20 @@ pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String>
             .push(&bytes, Some(json::buffer::Target::ArrayBuffer), stride);
         targets.push(built.accessor(accessor(view, n, component, T::Vec3, normalized, None)));
     }
+    // Zero POSITION displacements beside the colours, one accessor shared by every
+    // target: three.js (r187) declares the morph uniforms only when POSITION morphs
+    // exist, so colour-only targets fail its shader. (An accessor without a buffer view
+    // would be zeros at no cost, glTF 2.0 §3.6.2.1, but the `gltf` crate 1.4 that reads
+    // files back refuses it.)
+    let zeros = vec![[0.0f32; 3]; n];
+    let view = built.bin.push(
+        &f32_bytes(&zeros),
+        Some(json::buffer::Target::ArrayBuffer),
+        None,
+    );
+    let mut zero = accessor(view, n, C::F32, T::Vec3, false, Some(([0.0; 3], [0.0; 3])));
+    zero.name = Some("zero_position_displacements".into());
+    let zero_positions = built.accessor(zero);
     // Animation data: views without a target (glTF 2.0 §3.6.2.3).
     let scalar = |built: &mut Built, values: &[f32], bounds: bool| {
         let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
@@ -280,7 +296,7 @@ pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String>
     mesh["weights"] = serde_json::Value::from(vec![0.0f32; k - 1]);
     mesh["primitives"][0]["targets"] = targets
         .iter()
-        .map(|a| serde_json::json!({ "COLOR_0": a.value() }))
+        .map(|a| serde_json::json!({ "POSITION": zero_positions.value(), "COLOR_0": a.value() }))
         .collect();
     if !pointer_outputs.is_empty() {
         let anim = &mut value["animations"][0];
@@ -359,8 +375,24 @@ pub fn verify_animated(bytes: &[u8], content: &AnimatedContent<'_>) -> Result<()
         let index = target["COLOR_0"]
             .as_u64()
             .ok_or_else(|| format!("target {t} has no COLOR_0"))?;
-        if target.as_object().map(|o| o.len()) != Some(1) {
-            return Err(format!("target {t} holds more than COLOR_0"));
+        if target.as_object().map(|o| o.len()) != Some(2) {
+            return Err(format!("target {t} holds more than POSITION and COLOR_0"));
+        }
+        let zero = target["POSITION"]
+            .as_u64()
+            .and_then(|i| doc.accessors().nth(i as usize))
+            .ok_or_else(|| format!("target {t} has no POSITION"))?;
+        let zero_json = &value["accessors"][zero.index()];
+        let zeros = gltf::accessor::Iter::<[f32; 3]>::new(zero.clone(), data)
+            .ok_or("unreadable POSITION displacement")?;
+        if zero.count() != content.base.mesh.vertex_count()
+            || zeros.into_iter().any(|p| p != [0.0; 3])
+            || zero_json["min"] != serde_json::json!([0.0, 0.0, 0.0])
+            || zero_json["max"] != serde_json::json!([0.0, 0.0, 0.0])
+        {
+            return Err(format!(
+                "target {t}: POSITION is not one zero displacement per vertex"
+            ));
         }
         let a = doc
             .accessors()
