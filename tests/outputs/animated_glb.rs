@@ -10,6 +10,9 @@ use domegen::export::glb::animated::{
 use domegen::export::glb::{DomeContent, SunLightContent};
 use domegen::geometry::dome::{DomeMesh, DomeSpec};
 
+/// A change to a file's JSON.
+type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+
 /// Splits a GLB into its JSON value and BIN chunk.
 fn split(bytes: &[u8]) -> (serde_json::Value, Vec<u8>) {
     let n = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
@@ -114,7 +117,7 @@ fn every_checked_part_is_checked() {
                 encoding.name()
             );
         }
-        let json_cases: Vec<(&str, Box<dyn Fn(&mut serde_json::Value)>)> = vec![
+        let json_cases: Vec<(&str, Edit)> = vec![
             (
                 "the animation's name",
                 Box::new(|j| j["animations"][0]["name"] = "night".into()),
