@@ -26,7 +26,7 @@
 //!   With the sun below the horizon the intensity is 0 and the colour holds the nearest
 //!   lit keyframe's.
 
-use super::{frame_extras, frame_sky, Sequence};
+use super::{frame_extras, frame_sky, in_domain, Sequence};
 use crate::error::{Error, Parameter, ParameterError};
 use crate::export::glb::animated::{self, AnimatedContent, MorphEncoding, SunKeyframes};
 use crate::export::glb::{self, sun::rotation_toward, SunLightContent};
@@ -128,7 +128,7 @@ pub fn keyframe_frames(
     let frames: Vec<usize> = sequence
         .frames()
         .iter()
-        .filter(|f| night || sequence.sun_at(f).zenith_deg.max(0.0) <= max)
+        .filter(|f| night || in_domain(model, &sequence.sun_at(f)))
         .map(|f| f.index)
         .collect();
     if frames.is_empty() {

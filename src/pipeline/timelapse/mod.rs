@@ -171,12 +171,18 @@ pub fn frame_sky(
     model: &Model,
     sun: &solar::SolarPosition,
 ) -> Result<Option<Box<dyn SkyModel>>, ParameterError> {
-    let max = model.kind().domain().sun_zenith.max;
-    let zenith = sun_from_degrees(sun.zenith_deg.max(0.0), sun.azimuth_deg);
-    if zenith.zenith > max {
+    if !in_domain(model, sun) {
         return Ok(None);
     }
-    model.sky(zenith).map(Some)
+    model
+        .sky(sun_from_degrees(sun.zenith_deg.max(0.0), sun.azimuth_deg))
+        .map(Some)
+}
+
+/// Whether the model can make the sky of this sun ([`frame_sky`] gives Some).
+pub fn in_domain(model: &Model, sun: &solar::SolarPosition) -> bool {
+    let zenith = sun_from_degrees(sun.zenith_deg.max(0.0), sun.azimuth_deg);
+    zenith.zenith <= model.kind().domain().sun_zenith.max
 }
 
 /// Renders (this shard of) a sequence into `options.out_dir` and writes the manifest.
