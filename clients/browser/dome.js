@@ -1,12 +1,13 @@
 // The dome viewer the browser test drives: three.js, camera at the dome centre, no tone
 // mapping, sRGB output. window.domeLoad(url) loads a .glb; window.domeView(view) renders one
-// view and returns the RGBA bytes at the requested pixels and the world ray of each pixel.
+// view and returns the RGBA bytes at the requested pixels and the world ray of each pixel;
+// window.domeSetTime(t) plays an animated dome's first clip to t seconds (browser_animate.mjs).
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 
 const BACKGROUND = [255, 0, 255]; // sentinel: any pixel not covered by the dome shows magenta
 
-let renderer, scene, camera, size;
+let renderer, scene, camera, size, current = null, mixer = null, action = null;
 
 function init(w, h) {
   const canvas = document.createElement('canvas');
@@ -31,11 +32,26 @@ function init(w, h) {
   };
 }
 
-window.domeLoad = async function (url, w, h) {
+// opts.zeroPositionMorphs (browser_animate.mjs): give colour-only morph targets zero position
+// morphs before the first render, the workaround for three r187's WebGLRenderer, which compiles
+// the morph uniforms only when geometry.morphAttributes.position exists (see clients/README.md).
+window.domeLoad = async function (url, w, h, opts = {}) {
   const info = renderer ? null : init(w, h);
   for (const o of [...scene.children]) scene.remove(o);
   const gltf = await new GLTFLoader().loadAsync(url);
   scene.add(gltf.scene);
+  current = gltf; mixer = null; action = null;
+  let patched = 0;
+  if (opts.zeroPositionMorphs) {
+    gltf.scene.traverse((o) => {
+      const g = o.isMesh ? o.geometry : null;
+      if (g && g.morphAttributes.color && !g.morphAttributes.position) {
+        const zero = new THREE.Float32BufferAttribute(new Float32Array(g.attributes.position.count * 3), 3);
+        g.morphAttributes.position = g.morphAttributes.color.map(() => zero);
+        patched += g.morphAttributes.color.length;
+      }
+    });
+  }
   // The dome: the only mesh, or the one named sky_dome beside a sun_disc (--sun-disc).
   let mesh = null;
   gltf.scene.traverse((o) => { if (o.isMesh && (!mesh || o.name === 'sky_dome')) mesh = o; });
@@ -50,7 +66,7 @@ window.domeLoad = async function (url, w, h) {
     },
     toneMapping: renderer.toneMapping === THREE.NoToneMapping ? 'NoToneMapping' : renderer.toneMapping,
     background: BACKGROUND,
-    meshes, lights,
+    meshes, lights, patched,
   };
 };
 
@@ -74,6 +90,23 @@ window.domeView = function (view) {
     out.push({ px, py, rgba: [buf[o], buf[o + 1], buf[o + 2], buf[o + 3]], dir: [d.x, d.y, d.z] });
   }
   return out;
+};
+
+// An animated dome (timelapse --animate): an AnimationMixer on the loaded scene plays its first
+// clip to t seconds (LoopOnce + clampWhenFinished, so the clip's end shows the last keyframe).
+window.domeSetTime = function (t) {
+  if (!current || !current.animations.length) throw new Error('the loaded file has no animation');
+  if (!mixer) {
+    mixer = new THREE.AnimationMixer(current.scene);
+    action = mixer.clipAction(current.animations[0]);
+    action.setLoop(THREE.LoopOnce, 1);
+    action.clampWhenFinished = true;
+  }
+  action.reset().play();
+  mixer.setTime(t);
+  let influences = null;
+  current.scene.traverse((o) => { if (o.isMesh && o.morphTargetInfluences && o.morphTargetInfluences.length) influences = [...o.morphTargetInfluences]; });
+  return { clip: current.animations[0].name, duration: current.animations[0].duration, influences };
 };
 
 window.domeReady = true;
