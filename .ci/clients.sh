@@ -289,14 +289,45 @@ do_run() {
     record osg "FAIL (domegen has no --osgt)" "$(secs "$t0")"
   fi
 
+  banner "animated day (issue 17): validator, three.js AnimationMixer, Chromium, Blender (out/clients/animate/)"
+  t0=$(now)
+  # The Golden day of the README with --sun-light, morph targets as float and as snorm16, each
+  # with the frame folder of the same run (the reference), and a one-keyframe file (a plain dome).
+  local A="$OUT/animate" an_fail=0 an_parts=() an_enc an_rc
+  local an_python="$BPY_VENV/bin/python"
+  [ -x "$an_python" ] || an_python="$(find_python311 || echo python3)"
+  local golden=(timelapse --lat 39.742476 --lon -105.1786 --elevation 1830 --date 2003-10-17 --utc-offset -07:00 --segments 64 --sun-light --no-progress)
+  rm -rf "$A"; mkdir -p "$A"
+  for an_enc in float snorm16; do
+    mkdir -p "$A/$an_enc"
+    if ! "$D" "${golden[@]}" --start 06:00 --end 19:00 --step 30m --out-dir "$A/$an_enc/frames" --animate "$A/$an_enc/day.glb" --animate-encoding "$an_enc" >"$A/$an_enc/log" 2>&1; then
+      echo "FAIL generate animate $an_enc"; sed 's/^/       /' "$A/$an_enc/log" | tail -5; an_fail=1; an_parts+=(generate)
+    fi
+    grep '^wrote' "$A/$an_enc/log"
+  done
+  mkdir -p "$A/one"
+  if ! "$D" "${golden[@]}" --start 12:00 --end 12:00 --step 30m --out-dir "$A/one/frames" --animate "$A/one/day.glb" >"$A/one/log" 2>&1; then
+    echo "FAIL generate animate one"; sed 's/^/       /' "$A/one/log" | tail -5; an_fail=1; an_parts+=(generate)
+  fi
+  local an_jobs=(--frames "$A/float/frames" "$A/float/day.glb" --frames "$A/snorm16/frames" "$A/snorm16/day.glb" --frames "$A/one/frames" "$A/one/day.glb")
+  node "$CLIENTS/validate.mjs" --expect 3 --reports "$A/validator" "$A/float/day.glb" "$A/snorm16/day.glb" "$A/one/day.glb" || { an_fail=1; an_parts+=(validator); }
+  node "$CLIENTS/animate_check.mjs" "${an_jobs[@]}" || { an_fail=1; an_parts+=(three); }
+  node "$CLIENTS/browser_animate.mjs" --shots "$A/browser" "${an_jobs[@]:0:6}" || { an_fail=1; an_parts+=(browser); }
+  "$an_python" "$CLIENTS/blender_animate.py" "${an_jobs[@]}"; an_rc=$?
+  local an_blender="Blender"
+  if [ $an_rc = 77 ]; then
+    if [ $REQUIRE_BLENDER = 1 ]; then an_fail=1; an_parts+=("blender SKIPPED but required"); else an_blender="Blender SKIPPED"; fi
+  elif [ $an_rc != 0 ]; then an_fail=1; an_parts+=(blender); fi
+  record animate "$([ $an_fail = 0 ] && echo PASS || echo "FAIL (${an_parts[*]})") (float + snorm16 days of 22 keyframes with frames, 1 keyframe: validator, three AnimationMixer vs frames, Chromium pixels, $an_blender)" "$(secs "$t0")"
+
   banner "summary"
   local k fail=0
-  for k in generate selftest validator three env browser blender blender_sky osg; do
+  for k in generate selftest validator three env browser blender blender_sky osg animate; do
     printf '%-11s %-6ss  %s\n' "$k" "${TIME[$k]:-?}" "${RESULT[$k]:-NOT RUN}"
     case "${RESULT[$k]:-FAIL}" in PASS*|SKIPPED*) ;; *) fail=1 ;; esac
   done
   local passed=0 failed=0 skipped=0
-  for k in generate selftest validator three env browser blender blender_sky osg; do
+  for k in generate selftest validator three env browser blender blender_sky osg animate; do
     case "${RESULT[$k]:-FAIL}" in PASS*) passed=$((passed + 1)) ;; SKIPPED*) skipped=$((skipped + 1)) ;; *) failed=$((failed + 1)) ;; esac
   done
   echo "clients: $passed passed, $failed failed, $skipped skipped"

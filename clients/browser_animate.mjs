@@ -8,6 +8,10 @@
 // fov 60°, NoToneMapping, sRGB output, Chromium flags as there); window.domeSetTime(t) runs an
 // AnimationMixer on the loaded file (LoopOnce, clampWhenFinished). Per file, with keyframes k and
 // k + 1 the consecutive pair (k ≥ 1, so two targets are in play half-way) whose frames differ most:
+//   * as it is: the file must render in a page of its own (three r187 cannot: its WebGLRenderer
+//     defines USE_MORPHTARGETS only with morphAttributes.position, while morphcolor_vertex uses
+//     the uniforms declared under it; that failure is named, and the comparisons below then run
+//     with zero position morphs added after loading, the user-side workaround);
 //   * keyframe: the animated file at t_{k+1} against frame k+1's file;
 //   * half-way: the animated file at (t_k + t_{k+1}) / 2 against a dome whose COLOR_0 is the mean
 //     of frames k and k+1 (frame k's file with its float COLOR_0 replaced, written beside the
@@ -121,15 +125,14 @@ try {
     await p.waitForFunction(() => window.domeReady === true);
     return p;
   };
-  let page = await openPage(false);
+  const page = await openPage(false);
   fs.mkdirSync(shots, { recursive: true });
 
   const load = async (f, opts = {}, pg = page) => {
     served.push(f);
     const r = await pg.evaluate(([u, w, h, o]) => window.domeLoad(u, w, h, o).catch((e) => ({ error: String(e && e.stack || e) })), [`/glb/${served.length - 1}`, W, H, opts]);
     if (r.error) throw new Error(`page could not load ${f}: ${r.error}`);
-    if (r.info && !printedInfo) printedInfo = true;
-    if (r.info && !printedInfo) console.log(`WebGL: ${r.info.version} | ${r.info.renderer} | three r${r.info.three}`);
+    if (r.info && !printedInfo) { printedInfo = true; console.log(`WebGL: ${r.info.version} | ${r.info.renderer} | three r${r.info.three}`); }
     return r;
   };
   const render = async (views, stem) => {
@@ -190,8 +193,10 @@ try {
     } catch (e) { consoleErrors.push(String(e).split('\n')[0]); }
     await probe.close();
     const known = consoleErrors.some((m) => KNOWN_R187.test(m));
-    if (!stockRenders && !known) errs.push(`three cannot render the file, and not for the known reason: ${consoleErrors.slice(0, 2).join(' | ').slice(0, 300)}`);
-    if (!stockRenders) console.log(`KNOWN three r${THREE_REVISION} limitation on ${path.basename(file)}: its WebGLRenderer does not compile colour-only morph targets ('morphTargetBaseInfluence' : undeclared identifier); rendered below with zero position morphs added after loading (the README's workaround)`);
+    if (!stockRenders) {
+      errs.push(known ? `KNOWN three r${THREE_REVISION} limitation: its WebGLRenderer does not compile COLOR_0-only morph targets ('morphTargetBaseInfluence' : undeclared identifier: USE_MORPHTARGETS needs morphAttributes.position); the file renders only with zero position morphs added (compared below)`
+        : `three cannot render the file as it is: ${consoleErrors.slice(0, 2).join(' | ').slice(0, 300)}`);
+    }
     const loaded = await load(file, { zeroPositionMorphs: !stockRenders });
     if (!stockRenders && loaded.patched !== keys.length - 1) errs.push(`the workaround patched ${loaded.patched} morph targets, expected ${keys.length - 1}`);
     notes.push(stockRenders ? 'renders as it is' : `as it is: shader error (known); with zero position morphs on ${loaded.patched} targets`);
