@@ -1,8 +1,9 @@
 //! Real clients: the Khronos glTF-Validator, three.js (Node and headless Chromium),
 //! Blender (bpy) and OpenSceneGraph load a grid of domegen's outputs, including the sun
 //! light, the sun disc and the Hosek–Wilkie and physical models, and Blender's Sky Texture
-//! is compared with domegen's environment maps (`.ci/clients.sh run`, see
-//! `clients/README.md`).
+//! is compared with domegen's environment maps; an animated day (`timelapse --animate`)
+//! plays in three.js, Chromium and Blender as its frame folder shows it (`.ci/clients.sh
+//! run`, see `clients/README.md`).
 //!
 //! The clients are installed by `bash .ci/clients.sh install` (CI does this first).
 //! Without them this test says loudly on the terminal that it was skipped; under CI
@@ -45,7 +46,18 @@ fn real_clients_accept_every_output_or_say_they_were_skipped() {
         .lines()
         .filter(|l| l.starts_with("clients:") || l.contains("SKIPPED"))
         .collect();
-    shout(&format!("real clients:\n{}", summary.join("\n")));
+    // One line per step after the summary banner: `NAME  SECONDSs  PASS|FAIL|SKIPPED (…)`.
+    let steps: Vec<&str> = stdout
+        .lines()
+        .skip_while(|l| *l != "==== summary")
+        .skip(1)
+        .take_while(|l| !l.starts_with("clients:"))
+        .collect();
+    shout(&format!(
+        "real clients:\n{}\n{}",
+        steps.join("\n"),
+        summary.join("\n")
+    ));
     assert!(
         out.status.success(),
         "client checks failed:\n{stdout}\n{stderr}"
@@ -54,7 +66,33 @@ fn real_clients_accept_every_output_or_say_they_were_skipped() {
         summary.iter().any(|l| l.starts_with("clients:")),
         "no summary line:\n{stdout}"
     );
+    // Every step reports, so none can drop out of the run unnoticed (the animated day of
+    // issue 17 is `animate`).
+    for step in STEPS {
+        let line = steps
+            .iter()
+            .find(|l| l.split_whitespace().next() == Some(step));
+        assert!(
+            line.is_some_and(|l| l.contains(" PASS") || l.contains(" SKIPPED")),
+            "step {step}: {line:?} in the summary:\n{}",
+            steps.join("\n")
+        );
+    }
 }
+
+/// The steps of `.ci/clients.sh run`, as its summary names them.
+const STEPS: [&str; 10] = [
+    "generate",
+    "selftest",
+    "validator",
+    "three",
+    "env",
+    "browser",
+    "blender",
+    "blender_sky",
+    "osg",
+    "animate",
+];
 
 /// A scene with terrain (two nodes) passes the Khronos validator with no errors and
 /// no warnings too (the client grid covers domes alone).
