@@ -312,13 +312,24 @@ do_run() {
   local an_jobs=(--frames "$A/float/frames" "$A/float/day.glb" --frames "$A/snorm16/frames" "$A/snorm16/day.glb" --frames "$A/one/frames" "$A/one/day.glb")
   node "$CLIENTS/validate.mjs" --expect 3 --reports "$A/validator" "$A/float/day.glb" "$A/snorm16/day.glb" "$A/one/day.glb" || { an_fail=1; an_parts+=(validator); }
   node "$CLIENTS/animate_check.mjs" "${an_jobs[@]}" || { an_fail=1; an_parts+=(three); }
-  node "$CLIENTS/browser_animate.mjs" --shots "$A/browser" "${an_jobs[@]:0:6}" || { an_fail=1; an_parts+=(browser); }
-  "$an_python" "$CLIENTS/blender_animate.py" "${an_jobs[@]}"; an_rc=$?
+  # The two known client failures on COLOR_0-only morph targets are named in the summary.
+  node "$CLIENTS/browser_animate.mjs" --shots "$A/browser" "${an_jobs[@]:0:6}" >"$A/browser.log" 2>&1; an_rc=$?
+  cat "$A/browser.log"
+  if [ $an_rc != 0 ]; then
+    an_fail=1
+    if grep -q '^ *KNOWN three' "$A/browser.log"; then an_parts+=("browser: three's WebGLRenderer cannot compile COLOR_0-only morphs"); else an_parts+=(browser); fi
+  fi
+  "$an_python" "$CLIENTS/blender_animate.py" "${an_jobs[@]}" >"$A/blender.log" 2>&1; an_rc=$?
+  cat "$A/blender.log"
   local an_blender="Blender"
   if [ $an_rc = 77 ]; then
     if [ $REQUIRE_BLENDER = 1 ]; then an_fail=1; an_parts+=("blender SKIPPED but required"); else an_blender="Blender SKIPPED"; fi
-  elif [ $an_rc != 0 ]; then an_fail=1; an_parts+=(blender); fi
-  record animate "$([ $an_fail = 0 ] && echo PASS || echo "FAIL (${an_parts[*]})") (float + snorm16 days of 22 keyframes with frames, 1 keyframe: validator, three AnimationMixer vs frames, Chromium pixels, $an_blender)" "$(secs "$t0")"
+  elif [ $an_rc != 0 ]; then
+    an_fail=1
+    if grep -q '^ *KNOWN Blender' "$A/blender.log"; then an_parts+=("blender: its importer raises on weights without shape keys"); else an_parts+=(blender); fi
+  fi
+  local an_why; an_why=$(printf '%s; ' "${an_parts[@]}"); an_why=${an_why%; }
+  record animate "$([ $an_fail = 0 ] && echo PASS || echo "FAIL ($an_why)") (float + snorm16 days of 22 keyframes with frames, 1 keyframe: validator, three AnimationMixer vs frames, Chromium pixels, $an_blender)" "$(secs "$t0")"
 
   banner "summary"
   local k fail=0
