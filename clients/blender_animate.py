@@ -218,7 +218,7 @@ def check_file(path, frames_dir):
             if fcs:
                 sc = bpy.context.scene
                 worst, worst_mid = 0.0, 0.0
-                rot = [sc_q for sc_q in _gltf_rotations(js, binc)]
+                rot = _gltf_rotations(js, binc)
                 for k in range(K):
                     f = keys[k]["time_s"] * fps
                     sc.frame_set(int(math.floor(f)), subframe=f - math.floor(f))
