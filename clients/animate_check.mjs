@@ -232,7 +232,7 @@ async function checkAnimated(bytes, framesDir) {
   check(largestStep > 100 * tol, `consecutive frames differ by at most ${largestStep.toExponential(2)}: nothing to tell apart`);
   notes.push(`${K - 1} morphAttributes.color (${M[0].array.constructor.name}${M[0].normalized ? ' normalized' : ''}${M[0].isInterleavedBufferAttribute ? ' interleaved' : ''}), clip day ${clip.duration} s`);
   notes.push(`${K} keyframes max |Δ| ${worstKey.toExponential(2)}, ${K - 1} half-ways ${worstMid.toExponential(2)} (tolerance ${tol.toExponential(2)}; frames differ by up to ${largestStep.toFixed(3)})`);
-  if (L) notes.push(`sun direction at keyframes ${worstDir.toExponential(1)}, half-way vs slerp ${worstMidDir.toExponential(1)}; intensity stays ${L.intensity} lx (per-keyframe lux in extras only)`);
+  if (L) notes.push(`sun direction at keyframes ${worstDir.toExponential(1)}, half-way vs slerp ${worstMidDir.toExponential(1)}; intensity stays ${L.intensity} lx (three skips the KHR_animation_pointer channels)`);
   return { errs, notes };
 }
 

@@ -25,8 +25,10 @@ Per file:
   * shape keys: none for COLOR_0-only targets; with POSITION targets, Basis + one per target,
     every point at the Basis position (1e-6 × radius), and one LINEAR F-curve per target with a
     keyframe per keyframe at frame time_s × fps, one-hot values;
-  * the sun: one SUN lamp, strength = the file's lux / 683 (importer mode SPEC; not animated,
-    the per-keyframe lux is in extras only); with two or more keyframes an action with four
+  * the sun: one SUN lamp; with one keyframe its strength = the file's lux / 683 (importer mode
+    SPEC); with two or more, the importer's KHR_animation_pointer support gives the lamp data
+    ``energy`` and ``color`` F-curves, and at each keyframe's frame the strength is that
+    keyframe's lux / 683 (1e-5) and the colour the file's (1e-6); and an action with four
     LINEAR rotation_quaternion F-curves of one keyframe per keyframe at time_s × fps, and at each
     such frame the lamp shines (object −Z) along −d(θ_k, φ_k) of extras.animation.keyframes[k]
     mapped to Blender (x, −z, y), within 1e-6; half-way between keyframes Blender interpolates
@@ -203,8 +205,10 @@ def check_file(path, frames_dir):
     if lamps and sun_node:
         lamp = lamps[0]
         fl = js["extensions"]["KHR_lights_punctual"]["lights"][sun_node["extensions"]["KHR_lights_punctual"]["light"]]
-        check(lamp.data.type == "SUN" and abs(lamp.data.energy / (fl["intensity"] / LUMENS_PER_WATT) - 1) <= 1e-6,
-              f"lamp {lamp.data.type} {lamp.data.energy} W/m2, expected SUN {fl['intensity']} lux / 683")
+        check(lamp.data.type == "SUN", f"lamp {lamp.data.type}, expected SUN")
+        if K == 1:
+            check(abs(lamp.data.energy / (fl["intensity"] / LUMENS_PER_WATT) - 1) <= 1e-6,
+                  f"lamp {lamp.data.energy} W/m2, expected {fl['intensity']} lux / 683")
         ad = lamp.animation_data
         fcs = fcurves_of(ad.action, ad.action_slot) if ad and ad.action else []
         if K == 1:
@@ -219,9 +223,22 @@ def check_file(path, frames_dir):
                 sc = bpy.context.scene
                 worst, worst_mid = 0.0, 0.0
                 rot = _gltf_rotations(js, binc)
+                lux = np.ravel(_gltf_pointer(js, binc, "/extensions/KHR_lights_punctual/lights/0/intensity"))
+                rgb = _gltf_pointer(js, binc, "/extensions/KHR_lights_punctual/lights/0/color")
+                light_ad = lamp.data.animation_data
+                light_fcs = fcurves_of(light_ad.action, light_ad.action_slot) if light_ad and light_ad.action else []
+                check(sorted({fc.data_path for fc in light_fcs}) == ["color", "energy"],
+                      f"the lamp's own F-curves are {sorted({fc.data_path for fc in light_fcs})}, expected color and energy (KHR_animation_pointer)")
+                worst_lux = 0.0
                 for k in range(K):
                     f = keys[k]["time_s"] * fps
                     sc.frame_set(int(math.floor(f)), subframe=f - math.floor(f))
+                    want_w = float(lux[k]) / LUMENS_PER_WATT
+                    err = abs(lamp.data.energy - want_w) / max(want_w, 1e-3)
+                    worst_lux = max(worst_lux, err)
+                    check(err <= 1e-5, f"frame {f} (keyframe {k}): lamp {lamp.data.energy} W/m2, the file's pointer channel says {lux[k]} lux / 683")
+                    dc = float(np.abs(np.array(lamp.data.color) - np.array(rgb[k])).max())
+                    check(dc <= 1e-6, f"frame {f} (keyframe {k}): lamp colour {list(lamp.data.color)}, the file's pointer channel says {list(rgb[k])}")
                     dd = float(np.abs(lamp_dir(lamp) + sun_dir_blender(keys[k]["sun_zenith_deg"], keys[k]["sun_azimuth_deg"])).max())
                     worst = max(worst, dd)
                     check(dd <= DIR_TOL, f"frame {f} (keyframe {k}, {keys[k]['time_local']}): lamp shines along {lamp_dir(lamp).round(7).tolist()}, −d is off by {dd:.2e}")
@@ -230,8 +247,15 @@ def check_file(path, frames_dir):
                         fm = (0.75 * keys[k]["time_s"] + 0.25 * keys[k + 1]["time_s"]) * fps
                         sc.frame_set(int(math.floor(fm)), subframe=fm - math.floor(fm))
                         worst_mid = max(worst_mid, float(np.abs(lamp_dir(lamp) - quat_dir_blender(slerp(rot[k], rot[k + 1], 0.25))).max()))
-                notes.append(f"sun: {len(fcs)} LINEAR rotation_quaternion F-curves x {K} keyframes at time_s x {fps:g} fps, −d within {worst:.1e} at keyframes; a quarter of the way (component-wise linear) vs slerp {worst_mid:.1e}; {lamp.data.energy:.4f} W/m2 throughout")
+                notes.append(f"sun: {len(fcs)} LINEAR rotation_quaternion F-curves x {K} keyframes at time_s x {fps:g} fps, −d within {worst:.1e} at keyframes; a quarter of the way (component-wise linear) vs slerp {worst_mid:.1e}; energy and colour from KHR_animation_pointer at every keyframe (energy rel {worst_lux:.1e})")
     return errs, notes
+
+
+def _gltf_pointer(js, binc, pointer):
+    """The output of the KHR_animation_pointer channel on ``pointer``, per keyframe."""
+    a = js["animations"][0]
+    ch = next(c for c in a["channels"] if c["target"].get("extensions", {}).get("KHR_animation_pointer", {}).get("pointer") == pointer)
+    return accessor(js, binc, a["samplers"][ch["sampler"]]["output"]).tolist()
 
 
 def _gltf_rotations(js, binc):
