@@ -58,6 +58,8 @@ pub enum Parameter {
     Shard,
     /// The keyframes of an animated sequence.
     Animate,
+    /// The physical model's accuracy knobs.
+    Knobs,
     /// Seconds of animation per hour of sky time.
     AnimateRate,
     /// Side of the terrain square, metres.
@@ -122,6 +124,7 @@ impl fmt::Display for Parameter {
             Parameter::UtcOffset => "UTC offset",
             Parameter::Shard => "shard",
             Parameter::Animate => "animated keyframes",
+            Parameter::Knobs => "physical-model knob",
             Parameter::AnimateRate => "animation rate (s per hour)",
             Parameter::TerrainSize => "terrain size (m)",
             Parameter::TerrainHeightRange => "terrain height range (m)",

@@ -211,6 +211,16 @@ pub struct DomeFlags {
     #[arg(long, default_value = "default", value_name = "Q", value_parser = ["draft", "default", "reference"])]
     pub quality: String,
 
+    /// physical: the accuracy knobs one by one, over --quality's: a list key=value,... of
+    /// bins=N (wavelength bins, 12-48), transmittance=MUxR (table texels),
+    /// transmittance-steps=N, multiple=MU_SxR, multiple-directions=N, multiple-steps=N,
+    /// sky-view=AZIMUTHxUPxDOWN, sky-view-steps=N (sizes 2-8192, directions 4-8192, steps
+    /// 1-8192). The default preset is bins=16, transmittance=256x64,
+    /// transmittance-steps=128, multiple=64x16, multiple-directions=64, multiple-steps=20,
+    /// sky-view=32x48x16, sky-view-steps=40. Recorded in the extras.
+    #[arg(long, value_name = "LIST")]
+    pub knobs: Option<String>,
+
     /// Ground albedo, 0 to 1 (0 = black): the ground of environment maps, lit by the
     /// sky's own irradiance, and for hosek-wilkie the model's own ground albedo.
     #[arg(

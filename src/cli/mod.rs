@@ -95,6 +95,7 @@ fn flag(p: Parameter) -> &'static str {
         Parameter::UtcOffset => "--utc-offset",
         Parameter::Shard => "--shard",
         Parameter::Animate => "--animate",
+        Parameter::Knobs => "--knobs",
         Parameter::AnimateRate => "--animate-rate",
         Parameter::Altitude => "--altitude",
         Parameter::Ozone => "--ozone",
@@ -155,6 +156,7 @@ fn refuse_idle_flags(m: &clap::ArgMatches, dome: &DomeFlags, env: bool) -> Resul
             ("ozone", "--ozone"),
             ("scattering_orders", "--scattering-orders"),
             ("quality", "--quality"),
+            ("knobs", "--knobs"),
         ] {
             if typed(m, id) {
                 return Err(format!(
@@ -326,6 +328,15 @@ fn dome_settings(
         ozone_du: raw.ozone,
         scattering_orders: raw.scattering_orders,
         quality,
+        knobs: match raw.knobs.as_deref() {
+            Some(list) => Some(
+                quality
+                    .knobs()
+                    .with_overrides(list)
+                    .map_err(|e| usage(&e))?,
+            ),
+            None => None,
+        },
     };
     let model = Model::new(model_kind(&raw.model), conditions).map_err(|e| usage(&e))?;
     Ok((model, settings))

@@ -128,6 +128,8 @@ pub struct Conditions {
     pub scattering_orders: u32,
     /// Accuracy preset of the physical model.
     pub quality: physical::Quality,
+    /// The physical model's knobs when they differ from the preset's (`--knobs`).
+    pub knobs: Option<physical::Knobs>,
 }
 
 impl Default for Conditions {
@@ -139,6 +141,7 @@ impl Default for Conditions {
             ozone_du: 300.0,
             scattering_orders: physical::DEFAULT_SCATTERING_ORDERS,
             quality: physical::Quality::Default,
+            knobs: None,
         }
     }
 }

@@ -12,5 +12,6 @@ mod fast_path;
 mod hosek_wilkie;
 mod model_reference;
 mod physical;
+mod physical_knobs;
 mod robustness;
 mod simd_paths;

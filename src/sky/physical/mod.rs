@@ -152,7 +152,7 @@ impl PhysicalSettings {
             ozone_du: c.ozone_du,
             scattering_orders: c.scattering_orders,
             quality: c.quality,
-            knobs: c.quality.knobs(),
+            knobs: c.knobs.unwrap_or(c.quality.knobs()),
         }
     }
 

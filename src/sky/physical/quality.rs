@@ -178,3 +178,61 @@ impl Knobs {
         }
     }
 }
+
+/// The keys of [`Knobs::with_overrides`], as `--knobs` lists them.
+pub const KNOB_KEYS: &str = "bins=N (12-48), transmittance=MUxR, transmittance-steps=N, multiple=MU_SxR, multiple-directions=N, multiple-steps=N, sky-view=AZIMUTHxUPxDOWN, sky-view-steps=N (sizes 2-8192, directions 4-8192, steps 1-8192)";
+
+impl Knobs {
+    /// These knobs with some replaced from a list `key=value,…` (keys in [`KNOB_KEYS`]);
+    /// each value is checked against its range (the same as [`Knobs::clamped`]'s),
+    /// never clamped silently.
+    pub fn with_overrides(self, list: &str) -> Result<Self, crate::error::ParameterError> {
+        use crate::error::{Parameter, ParameterError};
+        let bad =
+            |item: &str, why: String| ParameterError::new(Parameter::Knobs, item, KNOB_KEYS, why);
+        let mut k = self;
+        for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            let (key, value) = item
+                .split_once('=')
+                .ok_or_else(|| bad(item, "each knob is key=value".into()))?;
+            let numbers = |n: usize, lo: usize, hi: usize| -> Result<Vec<usize>, ParameterError> {
+                let v: Vec<usize> = value
+                    .split('x')
+                    .map(|p| p.trim().parse::<usize>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| {
+                        bad(item, format!("{key} takes {n} whole number(s) joined by x"))
+                    })?;
+                if v.len() != n {
+                    return Err(bad(item, format!("{key} takes {n} number(s) joined by x")));
+                }
+                if let Some(x) = v.iter().find(|&&x| !(lo..=hi).contains(&x)) {
+                    return Err(bad(item, format!("{x} is outside {lo} to {hi} for {key}")));
+                }
+                Ok(v)
+            };
+            const SIZE: (usize, usize) = (2, 8192);
+            match key.trim() {
+                "bins" => k.bins = numbers(1, MIN_BINS, MAX_BINS)?[0],
+                "transmittance" => {
+                    let v = numbers(2, SIZE.0, SIZE.1)?;
+                    (k.transmittance_mu, k.transmittance_r) = (v[0], v[1]);
+                }
+                "transmittance-steps" => k.transmittance_steps = numbers(1, 1, 8192)?[0],
+                "multiple" => {
+                    let v = numbers(2, SIZE.0, SIZE.1)?;
+                    (k.multiple.mu_s, k.multiple.r) = (v[0], v[1]);
+                }
+                "multiple-directions" => k.multiple.directions = numbers(1, 4, 8192)?[0],
+                "multiple-steps" => k.multiple.steps = numbers(1, 1, 8192)?[0],
+                "sky-view" => {
+                    let v = numbers(3, SIZE.0, SIZE.1)?;
+                    (k.sky_view.azimuth, k.sky_view.up, k.sky_view.down) = (v[0], v[1], v[2]);
+                }
+                "sky-view-steps" => k.sky_view.steps = numbers(1, 1, 8192)?[0],
+                other => return Err(bad(item, format!("unknown knob {other:?}"))),
+            }
+        }
+        Ok(k)
+    }
+}
