@@ -37,28 +37,13 @@ fn refused(args: &[&str], dir: &Path) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
-/// Golden, Colorado (the SPA paper's site), a day in October.
+/// Golden, Colorado (the SPA paper's site), a day in October (the time-lapse tests' site).
 fn golden(extra: &[&str]) -> Vec<String> {
-    let mut v: Vec<String> = [
-        "timelapse",
-        "--lat",
-        "39.742476",
-        "--lon",
-        "-105.1786",
-        "--elevation",
-        "1830",
-        "--date",
-        "2003-10-17",
-        "--utc-offset",
-        "-07:00",
-        "--segments",
-        "32",
-        "--no-progress",
-    ]
-    .map(String::from)
-    .to_vec();
-    v.extend(extra.iter().map(|s| s.to_string()));
-    v
+    let site =
+        crate::timelapse::GOLDEN
+            .iter()
+            .chain(&["-07:00", "--segments", "32", "--no-progress"]);
+    site.chain(extra).map(|s| s.to_string()).collect()
 }
 
 /// Longyearbyen, Svalbard (78.22° N) at the June solstice: the sun never sets.

@@ -6,7 +6,8 @@ use crate::common::domegen;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const GOLDEN: [&str; 10] = [
+/// Golden, Colorado on the SPA paper's day, up to the UTC offset's value.
+pub(crate) const GOLDEN: [&str; 10] = [
     "timelapse",
     "--lat",
     "39.742476",
