@@ -210,11 +210,123 @@ pub fn interleave3<const LEVEL: u8>(planar: &[[f32; crate::math::LANES]; 3], out
         unsafe { interleave3_avx512(planar, flat) };
         return;
     }
+    #[cfg(target_arch = "x86_64")]
+    if LEVEL == AVX2 && crate::math::LANES.is_multiple_of(8) {
+        // SAFETY: LEVEL AVX2 is only instantiated inside functions compiled with `avx2`,
+        // called after run-time detection.
+        unsafe { interleave3_avx2(planar, flat) };
+        return;
+    }
     let mut tmp = [0.0f32; N];
     for i in 0..N {
         tmp[i] = planar[i % 3][i / 3];
     }
     *flat = tmp;
+}
+
+/// The inverse of [`interleave3`]: interleaved `[[R, G, B]; LANES]` into planar
+/// `[R; LANES], [G; LANES], [B; LANES]`, by register shuffles on the AVX2 and AVX-512
+/// levels.
+#[inline(always)]
+pub fn deinterleave3<const LEVEL: u8>(
+    block: &[[f32; 3]; crate::math::LANES],
+) -> [[f32; crate::math::LANES]; 3] {
+    let flat: &[f32; 3 * crate::math::LANES] =
+        block.as_flattened().try_into().expect("3·LANES floats");
+    let mut planar = [[0.0f32; crate::math::LANES]; 3];
+    #[cfg(target_arch = "x86_64")]
+    if LEVEL >= AVX2 && crate::math::LANES.is_multiple_of(8) {
+        // SAFETY: levels above the baseline are only instantiated inside functions
+        // compiled with `avx2`, called after run-time detection.
+        unsafe { deinterleave3_avx2(flat, &mut planar) };
+        return planar;
+    }
+    for l in 0..crate::math::LANES {
+        for c in 0..3 {
+            planar[c][l] = block[l][c];
+        }
+    }
+    planar
+}
+
+/// The AVX2 (de)interleave, 8 directions per step: the triples
+/// `[r0 g0 b0 r1 g1 b1 r2 g2 | b2 r3 g3 b3 r4 g4 b4 r5 | g5 b5 r6 g6 b6 r7 g7 b7]` are
+/// blends of the channels permuted by `PERM[c]` (lane j of permuted channel c is lane
+/// `PERM[c][j]` of channel c), e.g. R permuted is `[r0 r3 r6 r1 r4 r7 r2 r5]`, whose
+/// lanes 0, 3, 6 fill output 0, lanes 1, 4, 7 output 1 and lanes 2, 5 output 2.
+#[cfg(target_arch = "x86_64")]
+const PERM: [[i32; 8]; 3] = [
+    [0, 3, 6, 1, 4, 7, 2, 5],
+    [5, 0, 3, 6, 1, 4, 7, 2],
+    [2, 5, 0, 3, 6, 1, 4, 7],
+];
+/// Inverses of [`PERM`]: `PERM_INV[c][PERM[c][j]] = j`.
+#[cfg(target_arch = "x86_64")]
+const PERM_INV: [[i32; 8]; 3] = [
+    [0, 3, 6, 1, 4, 7, 2, 5],
+    [1, 4, 7, 2, 5, 0, 3, 6],
+    [2, 5, 0, 3, 6, 1, 4, 7],
+];
+
+/// [`interleave3`] with AVX2 permutes and blends: per 8 directions three lane
+/// permutes (one per channel, [`PERM`]) and two blends per output vector.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn interleave3_avx2(planar: &[[f32; crate::math::LANES]; 3], flat: &mut [f32]) {
+    use std::arch::x86_64::*;
+    let idx = PERM.map(|p| _mm256_loadu_si256(p.as_ptr().cast()));
+    for g in 0..crate::math::LANES / 8 {
+        let r = _mm256_permutevar8x32_ps(_mm256_loadu_ps(planar[0].as_ptr().add(8 * g)), idx[0]);
+        let gr = _mm256_permutevar8x32_ps(_mm256_loadu_ps(planar[1].as_ptr().add(8 * g)), idx[1]);
+        let b = _mm256_permutevar8x32_ps(_mm256_loadu_ps(planar[2].as_ptr().add(8 * g)), idx[2]);
+        // Output 0: R at 0, 3, 6; G at 1, 4, 7; B at 2, 5.
+        let o0 = _mm256_blend_ps::<0b0010_0100>(_mm256_blend_ps::<0b1001_0010>(r, gr), b);
+        // Output 1: B at 0, 3, 6; R at 1, 4, 7; G at 2, 5.
+        let o1 = _mm256_blend_ps::<0b0010_0100>(_mm256_blend_ps::<0b1001_0010>(b, r), gr);
+        // Output 2: G at 0, 3, 6; B at 1, 4, 7; R at 2, 5.
+        let o2 = _mm256_blend_ps::<0b0010_0100>(_mm256_blend_ps::<0b1001_0010>(gr, b), r);
+        let out = flat.as_mut_ptr().add(24 * g);
+        _mm256_storeu_ps(out, o0);
+        _mm256_storeu_ps(out.add(8), o1);
+        _mm256_storeu_ps(out.add(16), o2);
+    }
+}
+
+/// [`deinterleave3`] with AVX2 blends and permutes (the steps of [`interleave3_avx2`]
+/// reversed).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn deinterleave3_avx2(flat: &[f32], planar: &mut [[f32; crate::math::LANES]; 3]) {
+    use std::arch::x86_64::*;
+    let inv = PERM_INV.map(|p| _mm256_loadu_si256(p.as_ptr().cast()));
+    for g in 0..crate::math::LANES / 8 {
+        let p = flat.as_ptr().add(24 * g);
+        let (i0, i1, i2) = (
+            _mm256_loadu_ps(p),
+            _mm256_loadu_ps(p.add(8)),
+            _mm256_loadu_ps(p.add(16)),
+        );
+        // R: positions 0, 3, 6 of input 0; 1, 4, 7 of input 1; 2, 5 of input 2.
+        let r = _mm256_blend_ps::<0b0010_0100>(_mm256_blend_ps::<0b1001_0010>(i0, i1), i2);
+        // G: 1, 4, 7 of input 0; 2, 5 of input 1; 0, 3, 6 of input 2.
+        let gr = _mm256_blend_ps::<0b0010_0100>(_mm256_blend_ps::<0b1001_0010>(i2, i0), i1);
+        // B: 2, 5 of input 0; 0, 3, 6 of input 1; 1, 4, 7 of input 2.
+        let b = _mm256_blend_ps::<0b0010_0100>(_mm256_blend_ps::<0b1001_0010>(i1, i2), i0);
+        _mm256_storeu_ps(
+            planar[0].as_mut_ptr().add(8 * g),
+            _mm256_permutevar8x32_ps(r, inv[0]),
+        );
+        _mm256_storeu_ps(
+            planar[1].as_mut_ptr().add(8 * g),
+            _mm256_permutevar8x32_ps(gr, inv[1]),
+        );
+        _mm256_storeu_ps(
+            planar[2].as_mut_ptr().add(8 * g),
+            _mm256_permutevar8x32_ps(b, inv[2]),
+        );
+    }
 }
 
 /// Runs a block kernel over a row: `out[j]` gets lane `j mod LANES` of the block

@@ -9,7 +9,7 @@ use crate::sky::SkyModel;
 use rayon::prelude::*;
 
 use super::sun_disc::DiscOverlay;
-use super::Precision;
+use super::{Precision, Srgb8Encoder};
 
 /// One row of a grid: its zenith angle (radians) and the output slots of its columns
 /// (the first `out.len()` of the grid's azimuths).
@@ -71,56 +71,113 @@ pub fn eval_rows_with_disc(
     rows: Vec<GridRow<'_>>,
     disc: Option<GridDisc<'_>>,
 ) {
-    let add_disc = |zenith: f64, out: &mut [[f32; 3]]| {
-        if let Some(d) = &disc {
+    let grid = Grid::new(sky, display, precision, azimuths, disc);
+    rows.into_par_iter()
+        .for_each(|row| grid.eval_row(row.zenith, row.out));
+}
+
+/// Evaluates the grid straight into 8-bit sRGB ([`Srgb8Encoder`]) without keeping the
+/// linear values: `out` holds one row of `3 · azimuths.len()` bytes (R, G, B per
+/// column) per entry of `zeniths`. Rows run in parallel, each through a per-thread
+/// linear row buffer, so the memory touched is the output alone.
+pub fn eval_rows_srgb8(
+    sky: &dyn SkyModel,
+    display: Display,
+    precision: Precision,
+    azimuths: &[f64],
+    zeniths: &[f64],
+    disc: Option<GridDisc<'_>>,
+    out: &mut [u8],
+) {
+    let w = azimuths.len();
+    assert_eq!(out.len(), 3 * w * zeniths.len(), "one sRGB row per zenith");
+    if w == 0 {
+        return;
+    }
+    let grid = Grid::new(sky, display, precision, azimuths, disc);
+    let encoder = Srgb8Encoder::shared();
+    out.par_chunks_mut(3 * w).zip(zeniths).for_each_init(
+        || vec![[0.0f32; 3]; w],
+        |linear, (line, &zenith)| {
+            grid.eval_row(zenith, linear);
+            encoder.encode_slice(linear.as_flattened(), 1.0, line);
+        },
+    );
+}
+
+/// What every row of one grid shares: the per-column values (computed once), the
+/// display transform and the disc.
+struct Grid<'a> {
+    sky: &'a dyn SkyModel,
+    display: Display,
+    precision: Precision,
+    azimuths: &'a [f64],
+    /// [`SkyModel::column_f32`] per azimuth (f32 only).
+    columns: Vec<f32>,
+    map: DisplayF32,
+    disc: Option<GridDisc<'a>>,
+}
+
+impl<'a> Grid<'a> {
+    fn new(
+        sky: &'a dyn SkyModel,
+        display: Display,
+        precision: Precision,
+        azimuths: &'a [f64],
+        disc: Option<GridDisc<'a>>,
+    ) -> Self {
+        let columns = match precision {
+            Precision::F32 => azimuths.iter().map(|&a| sky.column_f32(a)).collect(),
+            Precision::F64 => Vec::new(),
+        };
+        Self {
+            sky,
+            display,
+            precision,
+            azimuths,
+            columns,
+            map: DisplayF32::new(display),
+            disc,
+        }
+    }
+
+    fn add_disc(&self, zenith: f64, out: &mut [[f32; 3]]) {
+        if let Some(d) = &self.disc {
             let n = out.len();
             d.overlay
-                .add_to_row(zenith, d.d_zenith, d.d_azimuth, &azimuths[..n], out);
+                .add_to_row(zenith, d.d_zenith, d.d_azimuth, &self.azimuths[..n], out);
         }
-    };
-    match precision {
-        Precision::F32 => {
-            let columns: Vec<f32> = azimuths.iter().map(|&a| sky.column_f32(a)).collect();
-            let map = DisplayF32::new(display);
-            rows.into_par_iter().for_each(|row| {
-                let n = row.out.len();
-                sky.row_f32(row.zenith, &columns[..n], row.out);
-                add_disc(row.zenith, row.out);
-                map.apply(row.out);
-            });
-        }
-        Precision::F64 if disc.is_some() => {
-            rows.into_par_iter().for_each(|row| {
-                let mut xyz = vec![[0.0f64; 3]; row.out.len()];
+    }
+
+    /// Display linear sRGB of the first `out.len()` columns of the row at `zenith`.
+    fn eval_row(&self, zenith: f64, out: &mut [[f32; 3]]) {
+        let (sky, display, azimuths) = (self.sky, self.display, self.azimuths);
+        match self.precision {
+            Precision::F32 => {
+                let n = out.len();
+                sky.row_f32(zenith, &self.columns[..n], out);
+                self.add_disc(zenith, out);
+                self.map.apply(out);
+            }
+            Precision::F64 if self.disc.is_some() => {
+                let mut xyz = vec![[0.0f64; 3]; out.len()];
                 for (x, &azimuth) in xyz.iter_mut().zip(azimuths) {
-                    *x = sky.xyz(
-                        SkyAngles {
-                            zenith: row.zenith,
-                            azimuth,
-                        }
-                        .direction(),
-                    );
+                    *x = sky.xyz(SkyAngles { zenith, azimuth }.direction());
                 }
                 // The disc's share in f32, added to the f64 sky.
-                let mut disc_part = vec![[0.0f32; 3]; row.out.len()];
-                add_disc(row.zenith, &mut disc_part);
-                for ((c, x), d) in row.out.iter_mut().zip(&xyz).zip(&disc_part) {
+                let mut disc_part = vec![[0.0f32; 3]; out.len()];
+                self.add_disc(zenith, &mut disc_part);
+                for ((c, x), d) in out.iter_mut().zip(&xyz).zip(&disc_part) {
                     let total: [f64; 3] = std::array::from_fn(|k| x[k] + d[k] as f64);
                     *c = xyz_to_display_linear_srgb(total, display).map(|v| v as f32);
                 }
-            });
-        }
-        Precision::F64 => {
-            rows.into_par_iter().for_each(|row| {
-                for (c, &azimuth) in row.out.iter_mut().zip(azimuths) {
-                    let d = SkyAngles {
-                        zenith: row.zenith,
-                        azimuth,
-                    }
-                    .direction();
+            }
+            Precision::F64 => {
+                for (c, &azimuth) in out.iter_mut().zip(azimuths) {
+                    let d = SkyAngles { zenith, azimuth }.direction();
                     *c = xyz_to_display_linear_srgb(sky.xyz(d), display).map(|v| v as f32);
                 }
-            });
+            }
         }
     }
 }

@@ -7,11 +7,14 @@
 
 pub mod environment;
 pub mod grid;
+mod srgb8;
 pub mod sun_disc;
+
+pub use srgb8::Srgb8Encoder;
 
 pub use grid::display_linear_rgb;
 
-use crate::colour::{linear_to_srgb8, unorm, Display};
+use crate::colour::{unorm, Display};
 use crate::error::{Parameter, ParameterError};
 use crate::frame::SkyAngles;
 use crate::geometry::dome::DomeMesh;
@@ -169,21 +172,34 @@ pub fn bake_texture_with_disc(
     precision: Precision,
     disc: Option<&DiscOverlay>,
 ) -> RgbImage {
-    let texels = bake_texture_linear_with_disc(sky, spec, display, precision, disc);
-    let encoder = Srgb8Encoder::new();
-    let w = spec.width as usize;
-    let mut pixels = vec![0u8; 3 * texels.len()];
-    pixels
-        .par_chunks_mut(3 * w)
-        .zip(texels.par_chunks(w))
-        .for_each(|(line, row)| {
-            for (texel, rgb) in line.chunks_exact_mut(3).zip(row) {
-                for k in 0..3 {
-                    texel[k] = encoder.encode(rgb[k]);
-                }
-            }
-        });
+    let (w, h) = (spec.width as usize, spec.height as usize);
+    let azimuths = texel_azimuths(spec);
+    let zeniths: Vec<f64> = (0..spec.height)
+        .map(|r| texel_angles(spec, 0, r).zenith)
+        .collect();
+    let disc = disc.map(|overlay| grid::GridDisc {
+        overlay,
+        d_zenith: FRAC_PI_2 / h as f64,
+        d_azimuth: TAU / w as f64,
+    });
+    let mut pixels = vec![0u8; 3 * w * h];
+    grid::eval_rows_srgb8(
+        sky,
+        display.into(),
+        precision,
+        &azimuths,
+        &zeniths,
+        disc,
+        &mut pixels,
+    );
     RgbImage::from_raw(spec.width, spec.height, pixels).expect("buffer has w·h·3 bytes")
+}
+
+/// The compass azimuth (radians) of each texture column's centre.
+fn texel_azimuths(spec: TextureSpec) -> Vec<f64> {
+    (0..spec.width)
+        .map(|c| texel_angles(spec, c, 0).azimuth)
+        .collect()
 }
 
 /// Evaluates the sky at every texel centre (same mapping as [`bake_texture`]) and
@@ -207,9 +223,7 @@ pub fn bake_texture_linear_with_disc(
 ) -> Vec<[f32; 3]> {
     let (w, h) = (spec.width as usize, spec.height as usize);
     let mut texels = vec![[0.0f32; 3]; w * h];
-    let azimuths: Vec<f64> = (0..spec.width)
-        .map(|c| texel_angles(spec, c, 0).azimuth)
-        .collect();
+    let azimuths = texel_azimuths(spec);
     let rows = grid::rows_of(
         &mut texels,
         (0..spec.height).map(|r| (texel_angles(spec, 0, r).zenith, w)),
@@ -254,70 +268,20 @@ pub fn bake_hdr_texture_with_disc(
     disc: Option<&DiscOverlay>,
 ) -> HdrTexture {
     let texels = bake_texture_linear_with_disc(sky, spec, display, precision, disc);
-    let strength = texels.iter().flatten().copied().fold(1e-6f32, f32::max);
-    let encoder = Srgb8Encoder::new();
+    let strength = texels
+        .par_iter()
+        .map(|t| t[0].max(t[1]).max(t[2]))
+        .reduce(|| 1e-6f32, f32::max);
+    let encoder = Srgb8Encoder::shared();
     let inv = 1.0 / strength;
-    let pixels: Vec<u8> = texels
-        .iter()
-        .flatten()
-        .map(|&v| encoder.encode(v * inv))
-        .collect();
+    let row = 3 * spec.width as usize;
+    let mut pixels = vec![0u8; texels.len() * 3];
+    pixels
+        .par_chunks_mut(row)
+        .zip(texels.as_flattened().par_chunks(row))
+        .for_each(|(out, linear)| encoder.encode_slice(linear, inv, out));
     HdrTexture {
         image: RgbImage::from_raw(spec.width, spec.height, pixels).expect("w·h·3 bytes"),
         strength,
-    }
-}
-
-/// Exact linear → 8-bit sRGB encoding by table: the same code values as
-/// [`linear_to_srgb8`] (round to nearest of the IEC 61966-2-1 curve) without a `powf`
-/// per channel. A 4096-bin table gives the code at each bin's start; since every bin is
-/// narrower than the narrowest code interval (1/(255·12.92) ≈ 3.0e-4 in linear), at
-/// most one code boundary falls in a bin, settled by one comparison.
-#[derive(Debug, Clone)]
-pub struct Srgb8Encoder {
-    start_code: Vec<u8>,
-    /// `upper[k]`: the smallest linear value that encodes to k + 1 (k < 255).
-    upper: [f32; 256],
-}
-
-const SRGB8_BINS: usize = 4096;
-
-impl Default for Srgb8Encoder {
-    fn default() -> Self {
-        Self::new()
-    }
-}
-
-impl Srgb8Encoder {
-    /// Builds the tables (≈ 4 kB).
-    pub fn new() -> Self {
-        // Boundaries: the f32 value where the exact f64 rounding changes, found by
-        // bisection on f32 values so that the comparison below reproduces it exactly.
-        let mut upper = [f32::INFINITY; 256];
-        for k in 0..255u32 {
-            let (mut lo, mut hi) = (0.0f32, 1.0f32);
-            while f32::from_bits(lo.to_bits() + 1) < hi {
-                let mid = f32::from_bits((lo.to_bits() + hi.to_bits()) / 2);
-                if (linear_to_srgb8(mid as f64) as u32) > k {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            upper[k as usize] = hi;
-        }
-        let start_code = (0..SRGB8_BINS)
-            .map(|b| linear_to_srgb8(b as f64 / SRGB8_BINS as f64))
-            .collect();
-        Self { start_code, upper }
-    }
-
-    /// The 8-bit sRGB code of a linear value (clamped into [0, 1]).
-    #[inline]
-    pub fn encode(&self, c: f32) -> u8 {
-        let c = c.max(0.0).min(1.0);
-        let bin = ((c * SRGB8_BINS as f32) as usize).min(SRGB8_BINS - 1);
-        let code = self.start_code[bin];
-        code + (c >= self.upper[code as usize]) as u8
     }
 }

@@ -60,32 +60,36 @@ impl DisplayF32 {
 
     #[inline(always)]
     fn apply_block<const LEVEL: u8>(&self, block: &mut [[f32; 3]; LANES]) {
+        // Planar within the block, so that every step below is a vector operation.
+        let [x, y, z] = crate::simd::deinterleave3::<LEVEL>(block);
         // factor = Y' / Y: the curve's value over its input, at its limit for Y → 0.
         let mut factor = [0.0f32; LANES];
         let s = self.luminance_scale;
         match self.tonemap {
             Tonemap::Seed => {
                 for l in 0..LANES {
-                    let y = block[l][1];
-                    let mapped = -exp2m1_f32_at::<LEVEL>(-y * self.luminance_scale_log2e);
-                    factor[l] = if y > MIN_LUMINANCE_KCD { mapped / y } else { s };
+                    let mapped = -exp2m1_f32_at::<LEVEL>(-y[l] * self.luminance_scale_log2e);
+                    factor[l] = if y[l] > MIN_LUMINANCE_KCD {
+                        mapped / y[l]
+                    } else {
+                        s
+                    };
                 }
             }
             Tonemap::Reinhard => {
                 for l in 0..LANES {
-                    let v = block[l][1] * s;
+                    let v = y[l] * s;
                     factor[l] = s / (1.0 + v);
                 }
             }
             Tonemap::AcesFilmic => {
                 for l in 0..LANES {
-                    let y = block[l][1];
-                    let v = y * s;
+                    let v = y[l] * s;
                     let a = (v * (2.51 * v + 0.03) / (v * (2.43 * v + 0.59) + 0.14))
                         .max(0.0)
                         .min(1.0);
-                    factor[l] = if y > MIN_LUMINANCE_KCD {
-                        a / y
+                    factor[l] = if y[l] > MIN_LUMINANCE_KCD {
+                        a / y[l]
                     } else {
                         s * 0.03 / 0.14
                     };
@@ -94,12 +98,14 @@ impl DisplayF32 {
             Tonemap::None => factor = [s; LANES],
         }
         let m = &self.matrix;
-        for l in 0..LANES {
-            let [x, y, z] = block[l].map(|c| c * factor[l]);
-            for r in 0..3 {
-                let v = m[r][0] * x + m[r][1] * y + m[r][2] * z;
-                block[l][r] = v.max(0.0).min(self.channel_max);
+        let mut rgb = [[0.0f32; LANES]; 3];
+        for r in 0..3 {
+            for l in 0..LANES {
+                let (xs, ys, zs) = (x[l] * factor[l], y[l] * factor[l], z[l] * factor[l]);
+                let v = m[r][0] * xs + m[r][1] * ys + m[r][2] * zs;
+                rgb[r][l] = v.max(0.0).min(self.channel_max);
             }
         }
+        crate::simd::interleave3::<LEVEL>(&rgb, block);
     }
 }
