@@ -7,8 +7,12 @@ use super::*;
 /// `content`: structure, counts, positions, index range and winding, stored colours
 /// (exact), texture coordinates, the decoded texture, and the provenance extras.
 pub fn verify(bytes: &[u8], content: &DomeContent<'_>) -> Result<(), String> {
-    let (doc, buffers, images) =
-        gltf::import_slice(bytes).map_err(|e| format!("gltf import: {e}"))?;
+    // The document (validated) and its buffers as `gltf::import_slice` reads them; the
+    // texture is decoded below by `png::verify`, which compares it row by row.
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| format!("gltf import: {e}"))?;
+    let buffers = gltf::import_buffers(&gltf.document, None, gltf.blob)
+        .map_err(|e| format!("gltf import: {e}"))?;
+    let doc = gltf.document;
     let mesh = content.mesh;
     let n = mesh.vertex_count();
     let want_meshes = 1 + content.terrain.is_some() as usize + content.sun_disc.is_some() as usize;
@@ -156,27 +160,23 @@ pub fn verify(bytes: &[u8], content: &DomeContent<'_>) -> Result<(), String> {
                         .texture()
                 }
             };
-            let img = images
-                .get(texture.source().index())
-                .ok_or("texture image missing")?;
-            if img.format != gltf::image::Format::R8G8B8 {
-                return Err(format!(
-                    "texture decodes as {:?}, expected R8G8B8",
-                    img.format
-                ));
-            }
-            if (img.width, img.height) != tex.pixels.dimensions() {
-                return Err(format!(
-                    "texture is {}×{}, expected {}×{}",
-                    img.width,
-                    img.height,
-                    tex.pixels.width(),
-                    tex.pixels.height()
-                ));
-            }
-            if crate::export::png::first_difference(&img.pixels, tex.pixels.as_raw()).is_some() {
-                return Err("texture texels differ from the baked ones".into());
-            }
+            let png_bytes = match texture.source().source() {
+                gltf::image::Source::View { view, mime_type } => {
+                    if mime_type != "image/png" {
+                        return Err(format!("texture is {mime_type}, expected image/png"));
+                    }
+                    let data = buffers
+                        .get(view.buffer().index())
+                        .ok_or("texture buffer missing")?;
+                    data.get(view.offset()..view.offset() + view.length())
+                        .ok_or("texture view outside its buffer")?
+                }
+                gltf::image::Source::Uri { .. } => {
+                    return Err("the texture is not embedded in the file".into())
+                }
+            };
+            crate::export::png::verify(png_bytes, tex.pixels)
+                .map_err(|e| format!("texture: {e}"))?;
         }
         (None, Some(colours)) => {
             if !prim.material().unlit() {
