@@ -284,18 +284,38 @@ impl Transaction {
 
     /// Stages `bytes` for `target`, reads them back from disk and verifies what was
     /// read with `verify`; a mismatch is [`Error::Verification`] naming the file.
+    ///
+    /// In a durable transaction the `fsync` runs on a second thread while the bytes are
+    /// read back and verified (it must finish, like the verification, before the file
+    /// can be committed; what the read-back sees is the same either way).
     pub fn stage(
         &mut self,
         target: &Target,
         bytes: &[u8],
         verify: impl FnOnce(&[u8]) -> Result<(), String>,
     ) -> Result<(), Error> {
-        let staged = StagedFile::write(target, bytes, self.durable)?;
-        let read = staged.read_back()?;
-        verify(&read).map_err(|why| Error::Verification {
-            path: target.given.clone(),
-            why,
-        })?;
+        let staged = StagedFile::write(target, bytes, false)?;
+        let check = || -> Result<(), Error> {
+            let read = staged.read_back()?;
+            verify(&read).map_err(|why| Error::Verification {
+                path: target.given.clone(),
+                why,
+            })
+        };
+        if self.durable {
+            let (synced, checked) = std::thread::scope(|scope| {
+                let sync = scope.spawn(|| staged.temp.as_file().sync_all());
+                let checked = check();
+                (sync.join().expect("fsync does not panic"), checked)
+            });
+            checked?;
+            synced.map_err(|source| Error::Io {
+                context: format!("writing {}", staged.temp.path().display()),
+                source,
+            })?;
+        } else {
+            check()?;
+        }
         self.staged.push(staged);
         Ok(())
     }
