@@ -156,6 +156,46 @@ fn f32_bytes(v: &[[f32; 3]]) -> Vec<u8> {
 
 /// Encodes the dome as a `.glb` byte vector.
 pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
+    encode_parts(content)?.to_glb()
+}
+
+/// A dome's glTF document and BIN chunk before they are packed ([`encode_parts`]): the
+/// BIN chunk does not depend on the extras, so a caller can hash it, record the hash in
+/// the extras and pack the file without building the buffer twice.
+#[derive(Debug, Clone)]
+pub struct Encoded {
+    root: json::Root,
+    /// The BIN chunk's content, padded with zeros to a multiple of 4 bytes.
+    bin: Vec<u8>,
+    /// Index of the dome's mesh (`sky_dome`) in `root.meshes`.
+    dome_mesh: usize,
+}
+
+impl Encoded {
+    /// The BIN chunk exactly as the file holds it (padding included).
+    pub fn bin(&self) -> &[u8] {
+        &self.bin
+    }
+
+    /// Replaces the dome mesh's `extras`.
+    pub fn set_mesh_extras(
+        &mut self,
+        extras: &serde_json::Map<String, serde_json::Value>,
+    ) -> Result<(), String> {
+        let raw = serde_json::value::to_raw_value(extras).map_err(|e| e.to_string())?;
+        self.root.meshes[self.dome_mesh].extras = Some(raw);
+        Ok(())
+    }
+
+    /// The `.glb` file.
+    pub fn to_glb(&self) -> Result<Vec<u8>, String> {
+        let json_text = json::serialize::to_string(&self.root).map_err(|e| e.to_string())?;
+        Ok(glb_container(json_text.as_bytes(), &self.bin))
+    }
+}
+
+/// [`encode`] up to the packing of the file.
+pub fn encode_parts(content: &DomeContent<'_>) -> Result<Encoded, String> {
     use json::accessor::{ComponentType as C, Type as T};
     use json::buffer::Target;
     let mesh = content.mesh;
@@ -459,8 +499,13 @@ pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
         nodes,
     });
     root.scene = Some(scene);
-    let json_text = json::serialize::to_string(&root).map_err(|e| e.to_string())?;
-    Ok(glb_container(json_text.as_bytes(), &bin.data))
+    let mut bin = bin.data;
+    bin.resize(bin.len().next_multiple_of(4), 0);
+    Ok(Encoded {
+        root,
+        bin,
+        dome_mesh: mesh_index.value(),
+    })
 }
 
 /// A single-sided, opaque, rough dielectric material.

@@ -275,21 +275,17 @@ pub fn run(
             (Some(s), true, Some(_)) => Some(generate::BakedDisc::new(sky.as_ref(), s, settings)),
             _ => None,
         };
-        let content_of = |extras: &'_ serde_json::Map<String, serde_json::Value>| {
-            let mut content = generate::content(&mesh, &baked, settings, extras);
+        // The BIN chunk does not depend on the extras: build it once, hash it, record
+        // the hash in the extras, then pack the file.
+        let mut encoded = {
+            let mut content = generate::content(&mesh, &baked, settings, &extras);
             content.sun_light = light.as_ref().map(|l| l.content());
             content.sun_disc = disc_node.as_ref().map(|d| d.content());
-            glb::encode(&content).map_err(Error::Encode)
+            glb::encode_parts(&content).map_err(Error::Encode)?
         };
-        // The BIN chunk does not depend on the extras: hash it, record it, encode again.
-        let bin_hash = {
-            let first = content_of(&extras)?;
-            let bin = bin_chunk(&first)
-                .ok_or_else(|| Error::Encode("the GLB has no BIN chunk".into()))?;
-            sha256_hex(bin)
-        };
-        extras.insert(BIN_HASH_KEY.into(), bin_hash.into());
-        let bytes = content_of(&extras)?;
+        extras.insert(BIN_HASH_KEY.into(), sha256_hex(encoded.bin()).into());
+        encoded.set_mesh_extras(&extras).map_err(Error::Encode)?;
+        let bytes = encoded.to_glb().map_err(Error::Encode)?;
         let mut content = generate::content(&mesh, &baked, settings, &extras);
         content.sun_light = light.as_ref().map(|l| l.content());
         content.sun_disc = disc_node.as_ref().map(|d| d.content());
