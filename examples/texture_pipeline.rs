@@ -1,30 +1,38 @@
 //! Where the time of one textured dome goes (issue 16): the 4096 × 2048 sky texture's
-//! bake, sRGB encoding, PNG encoding under each filter and compression setting the
-//! `image` crate offers, decoding and the read-back comparison, then `generate` end to end
-//! (bake, PNG, GLB, stage, read back, verify, commit) on all cores; and the textured
-//! 512 × 128, 1440-frame day. Medians of repeated runs in one process, machine named.
+//! bake (sky, display transform and sRGB encoding in one pass over rows, all cores),
+//! domegen's PNG encoder against each filter and compression setting the `image` crate
+//! offers, the read-back decode, then `generate` end to end (bake, PNG, GLB, stage,
+//! read back, verify, fsync, commit) on all cores; and the textured 512 × 128,
+//! 1440-frame day on 1 and 2 threads. Medians of repeated runs in one process, with the
+//! machine and its load (`/proc/loadavg`) printed, since the 2 cores are shared.
 //!
-//! `cargo run --release --example texture_pipeline` (about 30 s).
+//! `cargo run --release --example texture_pipeline` (about a minute; `--quick` for
+//! fewer repetitions).
 
 use domegen::bake::{self, Precision, TextureSpec};
 use domegen::colour::Tonemap;
 use domegen::geometry::dome::DomeSpec;
-use domegen::pipeline::dome::{generate, DomeSettings};
+use domegen::pipeline::dome::{generate, DomeSettings, Timings};
 use domegen::sky::{sun_from_degrees, Preetham1999};
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::ImageEncoder;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
-fn median_ms(runs: usize, mut f: impl FnMut()) -> f64 {
-    let mut v: Vec<f64> = (0..runs)
-        .map(|_| {
-            let t = Instant::now();
-            f();
-            t.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
+fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
+}
+
+fn median_ms(runs: usize, mut f: impl FnMut()) -> f64 {
+    median(
+        (0..runs)
+            .map(|_| {
+                let t = Instant::now();
+                f();
+                t.elapsed().as_secs_f64() * 1e3
+            })
+            .collect(),
+    )
 }
 
 fn machine() -> String {
@@ -43,10 +51,18 @@ fn machine() -> String {
     )
 }
 
+/// The 1-, 5- and 15-minute load averages, for the record of how busy the shared
+/// machine was.
+fn load() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "unknown".into())
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
-    let runs = if quick { 3 } else { 7 };
-    println!("Machine: {}", machine());
+    let runs = if quick { 3 } else { 9 };
+    println!("Machine: {}; load average {}", machine(), load());
     let sky = Preetham1999::new(3.0, sun_from_degrees(45.0, 180.0)).unwrap();
     let spec = TextureSpec::new(4096, 2048).unwrap();
     let img = bake::bake_texture(&sky, spec, Tonemap::Seed, Precision::F32);
@@ -60,7 +76,7 @@ fn main() {
             Precision::F32,
         ));
     });
-    println!("| sky evaluation (all cores) | {t:.1} | — |");
+    println!("| sky evaluation to a linear image (all cores) | {t:.1} | — |");
     let t = median_ms(runs, || {
         std::hint::black_box(bake::bake_texture(
             &sky,
@@ -69,7 +85,16 @@ fn main() {
             Precision::F32,
         ));
     });
-    println!("| bake incl. sRGB encoding (all cores) | {t:.1} | {raw} |");
+    println!("| bake to sRGB8, rows straight to bytes (all cores) | {t:.1} | {raw} |");
+    let mut ours = Vec::new();
+    let t = median_ms(runs, || {
+        ours = domegen::export::png::encode(&img).unwrap();
+    });
+    println!(
+        "| **PNG encode, domegen (Up filter, pieces on all cores)** | {t:.1} | {} |",
+        ours.len()
+    );
+    let mut alternatives = Vec::new();
     for (name, c, f) in [
         (
             "Fast, Adaptive",
@@ -78,20 +103,11 @@ fn main() {
         ),
         ("Fast, Sub", CompressionType::Fast, FilterType::Sub),
         ("Fast, Up", CompressionType::Fast, FilterType::Up),
-        (
-            "Fast, Paeth (domegen's)",
-            CompressionType::Fast,
-            FilterType::Paeth,
-        ),
+        ("Fast, Paeth", CompressionType::Fast, FilterType::Paeth),
         (
             "Fast, NoFilter",
             CompressionType::Fast,
             FilterType::NoFilter,
-        ),
-        (
-            "Level(1), Adaptive",
-            CompressionType::Level(1),
-            FilterType::Adaptive,
         ),
         (
             "Default, Adaptive",
@@ -100,7 +116,7 @@ fn main() {
         ),
     ] {
         let mut out = Vec::new();
-        let t = median_ms(runs, || {
+        let t = median_ms(runs.min(5), || {
             out.clear();
             PngEncoder::new_with_quality(&mut out, c, f)
                 .write_image(
@@ -111,17 +127,22 @@ fn main() {
                 )
                 .unwrap();
         });
-        println!("| PNG encode {name} | {t:.1} | {} |", out.len());
-    }
-    let png = domegen::export::png::encode(&img).unwrap();
-    let t = median_ms(runs, || {
-        std::hint::black_box(
-            image::load_from_memory_with_format(&png, image::ImageFormat::Png).unwrap(),
+        println!(
+            "| PNG encode, `image` {name} (one core) | {t:.1} | {} |",
+            out.len()
         );
-    });
-    println!("| PNG decode (image) | {t:.1} | — |");
-    let t = median_ms(runs, || domegen::export::png::verify(&png, &img).unwrap());
-    println!("| png::verify (decode + parallel compare) | {t:.1} | — |");
+        alternatives.push((name, out));
+    }
+    let t = median_ms(runs, || domegen::export::png::verify(&ours, &img).unwrap());
+    println!(
+        "| **read-back check of domegen's PNG** (png-crate decode, rows compared) | {t:.1} | — |"
+    );
+    for (name, png) in &alternatives {
+        let t = median_ms(runs.min(5), || {
+            domegen::export::png::verify(png, &img).unwrap();
+        });
+        println!("| read-back check of the `image` {name} PNG | {t:.1} | — |");
+    }
 
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("sky.glb");
@@ -133,12 +154,22 @@ fn main() {
         exposure_ev: 0.0,
         precision: Precision::F32,
     };
+    let mut stages: Vec<Timings> = Vec::new();
     let t = median_ms(runs, || {
-        generate(&sky, &settings, &path, None).unwrap();
+        stages.push(generate(&sky, &settings, &path, None).unwrap().timings);
     });
+    let stage = |f: fn(&Timings) -> Duration| {
+        median(stages.iter().map(|s| f(s).as_secs_f64() * 1e3).collect())
+    };
     println!(
-        "| **generate end to end** (bake, PNG, GLB, stage, read back, verify) | {t:.1} | {} |",
+        "| **generate end to end** (bake, PNG, GLB, stage, read back, verify, fsync, commit) | {t:.1} | {} |",
         std::fs::metadata(&path).unwrap().len()
+    );
+    println!(
+        "| … of which evaluate {:.1}, encode (PNG + GLB) {:.1}, stage + verify {:.1} | | |",
+        stage(|s| s.evaluate),
+        stage(|s| s.encode),
+        stage(|s| s.verify)
     );
 
     // The textured 1440-frame day (Golden, CO, June solstice), as in benches/sky.rs.
@@ -171,9 +202,10 @@ fn main() {
             night: false,
             overwrite: false,
         };
-        let t = median_ms(if quick { 1 } else { 3 }, || {
+        let t = median_ms(if quick { 1 } else { 5 }, || {
             run(&sequence, &model, &settings, &options).unwrap();
         });
         println!("| {threads} thread(s) | {t:.0} |");
     }
+    println!("\nLoad average at the end: {}", load());
 }
