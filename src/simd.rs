@@ -103,13 +103,14 @@ impl SimdPath {
         })
     }
 
-    /// The default order of preference. AVX2 + FMA comes before AVX-512: on the Xeon
-    /// (Sapphire/Emerald Rapids class, KVM) this was measured on, the AVX-512 variant of
-    /// the Preetham kernel ran 5–15 % slower than the AVX2 one (`examples/throughput.rs`),
-    /// the 16-lane blocks being latency-bound; `DOMEGEN_SIMD=avx512` selects it.
+    /// The default order of preference: the widest path first. (Before the AVX-512
+    /// interleave used compile-time index tables it rebuilt them on every block, and the
+    /// AVX-512 Preetham kernel ran slower than the AVX2 one; since, it is 1.3–1.4× the
+    /// AVX2 path on the Xeon of `examples/throughput.rs`.) `DOMEGEN_SIMD=avx2+fma`
+    /// selects AVX2 on CPUs where 512-bit vectors cost more than they bring.
     pub const PREFERENCE: &'static [SimdPath] = &[
-        SimdPath::Avx2Fma,
         SimdPath::Avx512,
+        SimdPath::Avx2Fma,
         SimdPath::Sse2,
         SimdPath::Neon,
         SimdPath::Scalar,
@@ -361,37 +362,56 @@ macro_rules! for_blocks {
 }
 pub(crate) use for_blocks;
 
+/// The index tables of [`interleave3_avx512`] for output vector k (elements 16k … 16k + 15
+/// of the interleaved block): the R and G lanes (R lane l as l, G lane l as 16 + l) for
+/// the two-source permute, the B lanes, and the mask of the B positions. Element
+/// i = 16k + l comes from channel i mod 3, lane ⌊i / 3⌋. Computed at compile time.
+#[cfg(target_arch = "x86_64")]
+const AVX512_INTERLEAVE: [([i32; 16], [i32; 16], u16); 3] = {
+    let mut tables = [([0i32; 16], [0i32; 16], 0u16); 3];
+    let mut k = 0;
+    while k < 3 {
+        let mut l = 0;
+        while l < 16 {
+            let i = 16 * k + l;
+            let lane = (i / 3) as i32;
+            match i % 3 {
+                0 => tables[k].0[l] = lane,
+                1 => tables[k].0[l] = 16 + lane,
+                _ => {
+                    tables[k].1[l] = lane;
+                    tables[k].2 |= 1 << l;
+                }
+            }
+            l += 1;
+        }
+        k += 1;
+    }
+    tables
+};
+
 /// [`interleave3`] with AVX-512 permutes, 16 lanes at a time: each 16-float output
 /// vector takes its R and G lanes by one two-source permute and its B lanes by one
-/// masked permute.
+/// masked permute ([`AVX512_INTERLEAVE`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 #[inline]
 unsafe fn interleave3_avx512(planar: &[[f32; crate::math::LANES]; 3], flat: &mut [f32]) {
     use std::arch::x86_64::*;
+    let idx = AVX512_INTERLEAVE.map(|(rg, b, mask)| {
+        (
+            _mm512_loadu_si512(rg.as_ptr().cast()),
+            _mm512_loadu_si512(b.as_ptr().cast()),
+            mask,
+        )
+    });
     for half in 0..crate::math::LANES / 16 {
         let r = _mm512_loadu_ps(planar[0].as_ptr().add(16 * half));
         let g = _mm512_loadu_ps(planar[1].as_ptr().add(16 * half));
         let b = _mm512_loadu_ps(planar[2].as_ptr().add(16 * half));
-        for k in 0..3 {
-            // Output element i = 16k + l comes from channel i % 3, lane i / 3.
-            let mut rg = [0i32; 16];
-            let mut bi = [0i32; 16];
-            let mut bmask: u16 = 0;
-            for l in 0..16 {
-                let i = 16 * k + l;
-                let (c, lane) = (i % 3, (i / 3) as i32);
-                match c {
-                    0 => rg[l] = lane,
-                    1 => rg[l] = 16 + lane,
-                    _ => {
-                        bi[l] = lane;
-                        bmask |= 1 << l;
-                    }
-                }
-            }
-            let t = _mm512_permutex2var_ps(r, _mm512_loadu_si512(rg.as_ptr().cast()), g);
-            let v = _mm512_mask_permutexvar_ps(t, bmask, _mm512_loadu_si512(bi.as_ptr().cast()), b);
+        for (k, &(rg, bi, mask)) in idx.iter().enumerate() {
+            let t = _mm512_permutex2var_ps(r, rg, g);
+            let v = _mm512_mask_permutexvar_ps(t, mask, bi, b);
             _mm512_storeu_ps(flat.as_mut_ptr().add(48 * half + 16 * k), v);
         }
     }
