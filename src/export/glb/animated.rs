@@ -336,15 +336,18 @@ pub fn verify_animated(bytes: &[u8], content: &AnimatedContent<'_>) -> Result<()
     let chunk = json_chunk(bytes).ok_or("no JSON chunk")?;
     let value: serde_json::Value = serde_json::from_slice(chunk).map_err(|e| e.to_string())?;
     let pointers = pointer_channels(&value);
-    let (doc, buffers, images) = {
+    let (doc, buffers) = {
         let core = if pointers.is_empty() {
             bytes.to_vec()
         } else {
             without_pointer_channels(&value, bytes)?
         };
-        gltf::import_slice(&core).map_err(|e| format!("gltf import: {e}"))?
+        let gltf = gltf::Gltf::from_slice(&core).map_err(|e| format!("gltf import: {e}"))?;
+        let buffers = gltf::import_buffers(&gltf.document, None, gltf.blob)
+            .map_err(|e| format!("gltf import: {e}"))?;
+        (gltf.document, buffers)
     };
-    verify::verify_document(&doc, &buffers, &images, &content.base)?;
+    verify::verify_document(&doc, &buffers, &content.base)?;
     let k = content.keyframes.len();
     let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(|d| &d.0[..]);
     let gmesh = doc.meshes().next().ok_or("no mesh")?;

@@ -157,9 +157,54 @@ fn f32_bytes(v: &[[f32; 3]]) -> Vec<u8> {
 
 /// Encodes the dome as a `.glb` byte vector.
 pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
+    encode_parts(content)?.to_glb()
+}
+
+/// A dome's glTF document and BIN chunk before they are packed ([`encode_parts`]): the
+/// BIN chunk does not depend on the extras, so a caller can hash it, record the hash in
+/// the extras and pack the file without building the buffer twice.
+#[derive(Debug, Clone)]
+pub struct Encoded {
+    root: json::Root,
+    /// The BIN chunk's content, padded with zeros to a multiple of 4 bytes.
+    bin: Vec<u8>,
+    /// Index of the dome's mesh (`sky_dome`) in `root.meshes`.
+    dome_mesh: usize,
+}
+
+impl Encoded {
+    /// The BIN chunk exactly as the file holds it (padding included).
+    pub fn bin(&self) -> &[u8] {
+        &self.bin
+    }
+
+    /// Replaces the dome mesh's `extras`.
+    pub fn set_mesh_extras(
+        &mut self,
+        extras: &serde_json::Map<String, serde_json::Value>,
+    ) -> Result<(), String> {
+        let raw = serde_json::value::to_raw_value(extras).map_err(|e| e.to_string())?;
+        self.root.meshes[self.dome_mesh].extras = Some(raw);
+        Ok(())
+    }
+
+    /// The `.glb` file.
+    pub fn to_glb(&self) -> Result<Vec<u8>, String> {
+        let json_text = json::serialize::to_string(&self.root).map_err(|e| e.to_string())?;
+        Ok(glb_container(json_text.as_bytes(), &self.bin))
+    }
+}
+
+/// [`encode`] up to the packing of the file.
+pub fn encode_parts(content: &DomeContent<'_>) -> Result<Encoded, String> {
     let built = build(content)?;
-    let json_text = json::serialize::to_string(&built.finish()).map_err(|e| e.to_string())?;
-    Ok(glb_container(json_text.as_bytes(), &built.bin.data))
+    let mut bin = built.bin.data.clone();
+    bin.resize(bin.len().next_multiple_of(4), 0);
+    Ok(Encoded {
+        root: built.finish(),
+        bin,
+        dome_mesh: 0,
+    })
 }
 
 /// A dome document under construction: the JSON root (the dome is mesh 0 on node 0)
