@@ -19,19 +19,34 @@ const SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1A, b'\n'];
 /// level; `0x7801` is a multiple of 31 as FCHECK requires.
 const ZLIB_HEADER: [u8; 2] = [0x78, 0x01];
 
-/// Encodes an 8-bit RGB image as PNG (ISO/IEC 15948): filter type Up (2) on every row
-/// but the first (None), and the image data compressed in pieces of about
-/// [`PIECE_BYTES`] on all cores by [`deflate`], each piece its own `IDAT` chunk, the
-/// pieces together one zlib stream. Up was measured against the other filters on
-/// 4096 × 2048 sky textures (`examples/texture_pipeline.rs`): a few per cent larger than
-/// Paeth, but its rows unfilter about 4× faster in the read-back decode, where the
-/// per-pixel Paeth predictor is the decoder's slowest step.
+/// Encodes an 8-bit RGB image as PNG (ISO/IEC 15948) with filter type Up (2), whose
+/// rows unfilter about 4× faster than Paeth's in the read-back decode (the per-pixel
+/// Paeth predictor is the decoder's slowest step) for a few per cent more bytes
+/// (measured on sky textures by `examples/texture_pipeline.rs`).
+///
+/// An image of more than [`PIECE_BYTES`] is compressed in pieces of about that size on
+/// all cores by [`deflate`], each piece its own `IDAT` chunk and the pieces together one
+/// zlib stream; a smaller one, where there is nothing to share out, by the `png` crate's
+/// `fdeflate` coder (fixed Huffman table, runs of zeros), which is about twice as fast
+/// per byte on one core but compresses less.
 pub fn encode(image: &RgbImage) -> Result<Vec<u8>, image::ImageError> {
     let (w, h) = (image.width() as usize, image.height() as usize);
     let stride = 3 * w;
     let raw = image.as_raw();
     let rows_per_piece = (PIECE_BYTES / (stride + 1)).max(1);
     let pieces = h.div_ceil(rows_per_piece).max(1);
+    if pieces == 1 {
+        use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+        use image::ImageEncoder;
+        let mut out = Vec::new();
+        PngEncoder::new_with_quality(&mut out, CompressionType::Fast, FilterType::Up).write_image(
+            raw,
+            image.width(),
+            image.height(),
+            image::ExtendedColorType::Rgb8,
+        )?;
+        return Ok(out);
+    }
     let chunks: Vec<Vec<u8>> = (0..pieces)
         .into_par_iter()
         .map_init(
@@ -196,6 +211,10 @@ mod tests {
             ("1×1", RgbImage::from_pixel(1, 1, image::Rgb([1, 2, 3]))),
             ("black 37×5", RgbImage::new(37, 5)),
             ("ramp 1000×700 (several pieces)", ramp(1000, 700)),
+            (
+                "noise 600×400 (two pieces, no matches)",
+                RgbImage::from_fn(600, 400, |_, _| image::Rgb([noise(), noise(), noise()])),
+            ),
             ("ramp 1×3000 (one pixel wide)", ramp(1, 3000)),
             (
                 "noise 301×203",
@@ -211,7 +230,7 @@ mod tests {
     #[test]
     fn encoded_images_decode_to_the_same_pixels_with_the_image_crate() {
         let images = test_images();
-        assert_eq!(images.len(), 6);
+        assert_eq!(images.len(), 7);
         for (name, img) in &images {
             let png = encode(img).unwrap();
             let decoded = image::load_from_memory_with_format(&png, image::ImageFormat::Png)
