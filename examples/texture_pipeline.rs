@@ -8,6 +8,25 @@
 //!
 //! `cargo run --release --example texture_pipeline` (about a minute; `--quick` for
 //! fewer repetitions).
+//!
+//! Issue 16, before (commit f52f8a2) and after, run one after the other on the Intel
+//! Xeon (Sapphire Rapids class, KVM, 2 cores, AVX-512) shared with other sessions, load
+//! average 6.2 → 6.1 (`uptime`), medians of 9 (before: 7) runs; CPU time by
+//! `perf stat -e task-clock`:
+//!
+//! | 4096 × 2048 | before | after |
+//! |---|---:|---:|
+//! | bake with sRGB encoding (all cores) | 496 ms | 86 ms |
+//! | PNG encode | 52 ms (`image` Paeth, one core) | 54 ms (domegen, Up, pieces on both cores) |
+//! | PNG size | 939 378 B | 606 417 B |
+//! | read-back check of the PNG | 141 ms (`image`, Paeth) | 47 ms (`png` crate row by row, Up) |
+//! | **`generate` end to end** | **706 ms** | **208 ms** |
+//! | CPU time per `generate` | 341 ms | 99 ms |
+//! | textured 1440-frame day, 1 / 2 threads | 7.1 / 5.5 s | 3.1 / 2.8 s |
+//!
+//! With the machine this loaded, wall times are 2–3× what the CPU times imply for two
+//! free cores (≈ 60 ms for the dome): the 0.10 s and 1 s targets are not shown by these
+//! runs; see the README's performance section.
 
 use domegen::bake::{self, Precision, TextureSpec};
 use domegen::colour::Tonemap;
