@@ -3,32 +3,17 @@
 //! §3.11 "normalized"), independent of domegen's and the `gltf` crate's readers, and
 //! held against the frame folder written by the same run.
 
-use crate::common::domegen;
+use crate::common::{domegen, domegen_ok as ok};
 use serde_json::Value;
 use std::path::Path;
-use std::process::Output;
 
 /// One snorm16 code (glTF decodes c / 32767), the bound for normalized displacements.
 const SNORM16_CODE: f32 = 1.0 / 32_767.0;
 /// Float displacements: base + delta in f32 against the frame's f32 colour.
 const FLOAT_TOLERANCE: f32 = 1e-6;
 
-fn run(args: &[&str], dir: &Path) -> Output {
-    domegen(args, dir)
-}
-
-fn ok(args: &[&str], dir: &Path) -> Output {
-    let out = run(args, dir);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
-
 fn refused(args: &[&str], dir: &Path) -> String {
-    let out = run(args, dir);
+    let out = domegen(args, dir);
     assert_eq!(
         out.status.code(),
         Some(2),
@@ -613,7 +598,7 @@ fn what_an_animated_file_cannot_hold_is_refused() {
     );
     // A folder in the way is never replaced.
     std::fs::create_dir(d.join("x.glb")).unwrap();
-    let out = run(&strs(&golden(&base)), d);
+    let out = domegen(&strs(&golden(&base)), d);
     assert!(!out.status.success());
     assert!(d.join("x.glb").is_dir());
     assert!(
