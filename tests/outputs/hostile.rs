@@ -216,10 +216,23 @@ fn item_4_stale_temp_files_of_a_killed_run_are_swept_by_the_next_run() {
         "swept while another run held the lock"
     );
     drop(lock);
-    // The next run sweeps them: a single dome here, a --resume below.
+    // The next run sweeps them: a single dome here, a --resume below. A process that
+    // another test of this binary forked while `lock` was open shares its open file
+    // (and so the lock) until it execs; under load that can outlast the drop by a
+    // moment, so a run that finds the folder "in use" is tried again, for up to 10 s.
     std::fs::create_dir(d.join("other")).unwrap();
     std::fs::write(d.join("other/.domegen-old.bak"), b"b").unwrap();
-    let o = domegen(&["--segments", "8", "seq/x.glb"], d);
+    let t0 = Instant::now();
+    let o = loop {
+        let o = domegen(&["--segments", "8", "seq/x.glb"], d);
+        if o.status.success()
+            || !err(&o).contains("in use")
+            || t0.elapsed() > Duration::from_secs(10)
+        {
+            break o;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
     assert!(o.status.success(), "{}", err(&o));
     assert!(temp_files(&seq).is_empty(), "left {:?}", temp_files(&seq));
     let a = tl(&["--resume", "--out-dir", "other"]);
