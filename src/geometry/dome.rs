@@ -347,28 +347,45 @@ impl DomeMesh {
 
     /// The triangle a ray from the centre along unit `d` (y ≥ 0) passes through, with
     /// its barycentric weights — what a renderer interpolates vertex attributes with.
+    /// Works for any ring zeniths and column offset of this topology (the `--max-error`
+    /// meshes of [`crate::geometry::adaptive::mesh_with_rings`]): the band is found from
+    /// the rows' zenith angles and the segment from column 0's azimuth.
     pub fn hit(&self, d: [f64; 3]) -> Option<(usize, [f64; 3])> {
         let a = crate::frame::angles_of(d);
         let n = self.spec.rings;
         let m = self.spec.segments;
-        let band_f = a.zenith / FRAC_PI_2 * n as f64;
-        let band = (band_f.floor().max(0.0) as u32).min(n - 1);
-        let seg = ((a.azimuth / TAU * m as f64).floor().max(0.0) as u32).min(m - 1);
+        let band = (self.rows.partition_point(|r| r.zenith <= a.zenith) as u32)
+            .saturating_sub(1)
+            .min(n - 1);
+        let offset = self.ring_azimuths.first().copied().unwrap_or(0.0);
+        let turn = (a.azimuth - offset).rem_euclid(TAU);
+        let seg = ((turn / TAU * m as f64).floor().max(0.0) as u32).min(m - 1);
         let mut best: Option<(usize, [f64; 3])> = None;
         let mut best_score = f64::NEG_INFINITY;
         // Ring edges are chords, which bow toward the zenith; the ray may cross the
-        // band next to the one its angle falls in.
-        for b in band.saturating_sub(1)..=(band + 1).min(n - 1) {
-            let first = self.spec.triangle_of_cell(b, seg) as usize;
-            let count = if b == 0 { 1 } else { 2 };
-            for t in first..first + count {
-                if let Some(w) = self.barycentric(t, d) {
-                    let score = w[0].min(w[1]).min(w[2]);
-                    if score > best_score {
-                        best_score = score;
-                        best = Some((t, w));
+        // band next to the one its angle falls in, or, where bands are narrower than
+        // the bow (moved rings), one further: widen until a triangle contains it.
+        for reach in 1..n.max(2) {
+            let lo = band.saturating_sub(reach);
+            let hi = (band + reach).min(n - 1);
+            for b in lo..=hi {
+                if reach > 1 && b + reach > band && b < band + reach {
+                    continue; // tried at the smaller reach
+                }
+                let first = self.spec.triangle_of_cell(b, seg) as usize;
+                let count = if b == 0 { 1 } else { 2 };
+                for t in first..first + count {
+                    if let Some(w) = self.barycentric(t, d) {
+                        let score = w[0].min(w[1]).min(w[2]);
+                        if score > best_score {
+                            best_score = score;
+                            best = Some((t, w));
+                        }
                     }
                 }
+            }
+            if best_score >= -1e-12 || (lo == 0 && hi == n - 1) {
+                break;
             }
         }
         best
