@@ -450,11 +450,6 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
         .map(domegen::pipeline::max_error::MaxError::new)
         .transpose()
         .map_err(|e| usage(&e))?;
-    if max_error.is_some() && (preview.is_some() || environment.is_some() || raw.osgt.is_some())
-        || max_error.is_some() && (terrain.is_some() || raw.dome.sun_light || raw.dome.sun_disc)
-    {
-        return Err("--max-error writes the dome alone (no --preview, --env, --osgt, --terrain, --sun-light, --sun-disc)".into());
-    }
     Ok(Job::Single(Box::new(Args {
         sky,
         settings,
@@ -526,19 +521,7 @@ fn run_single(args: &Args) -> Result<String, Error> {
         Some((w, h)) => format!("{w}x{h} texture, "),
         None => String::new(),
     };
-    let mut preview = match &args.outputs.preview {
-        Some(p) => format!(", preview {}", p.path.display()),
-        None => String::new(),
-    };
-    if let Some(e) = &args.outputs.environment {
-        preview += &format!(", environment {}", e.path.display());
-    }
-    if let Some(p) = &args.outputs.osgt {
-        preview += &format!(", OSG scene {}", p.display());
-    }
-    if args.outputs.terrain.is_some() {
-        preview += ", with terrain";
-    }
+    let preview = also_written(&args.outputs);
     Ok(format!(
         "wrote {}: {} vertices, {} triangles, {what}{} bytes in {:.1} ms (tessellate {:.1}, evaluate {:.1}, encode {:.1}, verify {:.1} ms){preview}",
         r.path.display(),
@@ -553,29 +536,49 @@ fn run_single(args: &Args) -> Result<String, Error> {
     ))
 }
 
+/// The extra outputs of the one output line (", preview sky.png, ...").
+fn also_written(outputs: &Extras) -> String {
+    let mut also = match &outputs.preview {
+        Some(p) => format!(", preview {}", p.path.display()),
+        None => String::new(),
+    };
+    if let Some(e) = &outputs.environment {
+        also += &format!(", environment {}", e.path.display());
+    }
+    if let Some(p) = &outputs.osgt {
+        also += &format!(", OSG scene {}", p.display());
+    }
+    if outputs.terrain.is_some() {
+        also += ", with terrain";
+    }
+    also
+}
+
 fn run_max_error(
     args: &Args,
     bound: domegen::pipeline::max_error::MaxError,
 ) -> Result<String, Error> {
     let t0 = std::time::Instant::now();
-    let (t, bytes) = domegen::pipeline::max_error::write_dome(
+    let (t, report) = domegen::pipeline::max_error::write_dome(
         args.sky.as_ref(),
         &args.settings,
         bound,
         &args.output,
+        &args.outputs,
     )?;
     Ok(format!(
-        "wrote {}: {} vertices ({} segments x {} rings), {} bytes in {:.0} ms; max ΔE00 {:.3} (bound {}), mean {:.3} over {} probes, {} candidates judged",
+        "wrote {}: {} vertices ({} segments x {} rings), {} bytes in {:.0} ms; max ΔE00 {:.3} (bound {}), mean {:.3} over {} probes, {} candidates judged{}",
         args.output.display(),
         t.mesh.vertex_count(),
         t.mesh.spec().segments(),
         t.mesh.spec().rings(),
-        bytes,
+        report.bytes,
         t0.elapsed().as_secs_f64() * 1e3,
         t.achieved.max_delta_e00,
         bound.get(),
         t.achieved.mean_delta_e00,
         t.probes,
-        t.candidates
+        t.candidates,
+        also_written(&args.outputs)
     ))
 }

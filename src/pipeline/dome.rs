@@ -453,6 +453,21 @@ pub fn generate_with(
     path: &Path,
     outputs: &Extras,
 ) -> Result<Report, Error> {
+    generate_on(sky, None, settings, path, outputs, &[])
+}
+
+/// [`generate_with`] on a given `mesh` (`None`: the mesh of `settings.dome`, built after
+/// the paths are checked), with `more_extras` added to the dome's extras. For meshes the
+/// library's [`DomeMesh::new`] does not build: the `--max-error` domes, whose
+/// `settings.dome` must be the mesh's spec.
+pub fn generate_on(
+    sky: &dyn SkyModel,
+    mesh: Option<&DomeMesh>,
+    settings: &DomeSettings,
+    path: &Path,
+    outputs: &Extras,
+    more_extras: &[(&'static str, serde_json::Value)],
+) -> Result<Report, Error> {
     settings.check()?;
     if outputs.terrain.is_some() && settings.display().is_hdr() {
         return Err(ParameterError::new(
@@ -494,7 +509,14 @@ pub fn generate_with(
 
     let mut timings = Timings::default();
     let t = Instant::now();
-    let mesh = DomeMesh::new(settings.dome);
+    let built;
+    let mesh = match mesh {
+        Some(m) => m,
+        None => {
+            built = DomeMesh::new(settings.dome);
+            &built
+        }
+    };
     timings.tessellate = t.elapsed();
 
     let t = Instant::now();
@@ -508,8 +530,11 @@ pub fn generate_with(
         (Some(s), true) => Some(DiscOverlay::new(s)),
         _ => None,
     };
-    let baked = bake_with_disc(sky, &mesh, settings, overlay.as_ref())?;
+    let baked = bake_with_disc(sky, mesh, settings, overlay.as_ref())?;
     let mut extras = provenance_of(sky, settings, &baked);
+    for (k, v) in more_extras {
+        extras.insert((*k).into(), v.clone());
+    }
     if let (Some(s), true) = (&sun, outputs.sun_disc) {
         extras.insert("sun_disc".into(), disc_extras(s));
     }
@@ -530,7 +555,7 @@ pub fn generate_with(
         (Some(s), true) => Some(SunLightNode::from_sun(sky, s)),
         _ => None,
     };
-    let mut c = content(&mesh, &baked, settings, &extras);
+    let mut c = content(mesh, &baked, settings, &extras);
     c.terrain = baked_terrain.as_ref().map(|t| t.content());
     c.sun_light = light.as_ref().map(|l| l.content());
     c.sun_disc = disc_node.as_ref().map(|d| d.content());
@@ -552,7 +577,7 @@ pub fn generate_with(
                 t.eye,
                 PerspectiveView::toward(request.view_heading, p.side),
             )?,
-            _ => preview(&mesh, &baked, settings, p.side)?,
+            _ => preview(mesh, &baked, settings, p.side)?,
         };
         let png = png::encode(&img).map_err(|e| Error::Encode(e.to_string()))?;
         tx.stage(target, &png, |read| png::verify(read, &img))?;
@@ -567,7 +592,7 @@ pub fn generate_with(
         })?;
     }
     if let (Some(target), Some(colours)) = (&osgt_target, &baked.colours) {
-        let scene = osgt_scene(&mesh, colours, settings);
+        let scene = osgt_scene(mesh, colours, settings);
         let bytes = scene.encode().map_err(|e| Error::Encode(e.to_string()))?;
         tx.stage(target, &bytes, |read| scene.verify(read))?;
     }

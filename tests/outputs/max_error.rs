@@ -1,7 +1,8 @@
 //! `--max-error`: the chosen tessellation meets its bound on directions the search never
 //! saw, found by an independent lookup (brute force over every triangle, not the
 //! library's band/segment lookup), for two models; the CLI refuses the combinations that
-//! conflict and records what it achieved.
+//! conflict and records what it achieved, and writes the extra outputs on the chosen
+//! mesh: its preview shows that mesh, the sun's light and disc come beside it.
 
 use domegen::bake::{bake_vertex_colours, display_linear_rgb, Precision};
 use domegen::colour::delta_e::{ciede2000, srgb_to_lab};
@@ -31,6 +32,11 @@ impl Rng {
 /// Barycentric interpolation of `colours` at the triangle the ray `d` crosses, found by
 /// trying every triangle (Möller–Trumbore written out here, independent of the library).
 fn shown_brute_force(mesh: &DomeMesh, colours: &[[f32; 3]], d: [f64; 3]) -> [f64; 3] {
+    shown_among(&mesh.directions, &mesh.indices, colours, d)
+}
+
+/// [`shown_brute_force`] over unit vertex directions and a triangle list.
+fn shown_among(dirs: &[[f64; 3]], indices: &[u32], colours: &[[f32; 3]], d: [f64; 3]) -> [f64; 3] {
     let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
     let cross = |a: [f64; 3], b: [f64; 3]| {
         [
@@ -41,8 +47,8 @@ fn shown_brute_force(mesh: &DomeMesh, colours: &[[f32; 3]], d: [f64; 3]) -> [f64
     };
     let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     let mut best = (f64::NEG_INFINITY, [0.0; 3]);
-    for tri in mesh.indices.chunks_exact(3) {
-        let p: Vec<[f64; 3]> = tri.iter().map(|&i| mesh.directions[i as usize]).collect();
+    for tri in indices.chunks_exact(3) {
+        let p: Vec<[f64; 3]> = tri.iter().map(|&i| dirs[i as usize]).collect();
         let (e1, e2) = (sub(p[1], p[0]), sub(p[2], p[0]));
         let h = cross(d, e2);
         let det = dot(e1, h);
@@ -206,4 +212,76 @@ fn the_cli_refuses_conflicts_and_records_what_it_achieved() {
         extras["ring_zeniths_deg"][n as usize - 1].as_f64(),
         Some(90.0)
     );
+}
+
+/// `--max-error` with `--preview`, `--sun-light` and `--sun-disc`: the file holds the
+/// dome, the `sun` light and the `sun_disc` node; the preview shows the chosen mesh's
+/// colours, checked pixel by pixel against the brute-force interpolation of the file's
+/// own mesh (the chart's layout: zenith at the centre, horizon on the rim at radius
+/// side/2 − max(side/40, 3) px, radius ∝ θ, north up, east left).
+#[test]
+fn extra_outputs_come_with_the_chosen_mesh() {
+    let exe = env!("CARGO_BIN_EXE_domegen");
+    let dir = tempfile::tempdir().unwrap();
+    let (out, png) = (dir.path().join("sky.glb"), dir.path().join("sky.png"));
+    let r = Command::new(exe)
+        .args(["--sun", "55,140", "--max-error", "3", "--sun-light", "--sun-disc"])
+        .arg("--preview")
+        .arg(&png)
+        .args(["--preview-size", "160"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let stdout = String::from_utf8_lossy(&r.stdout);
+    assert!(stdout.contains("preview"), "{stdout}");
+    let (doc, buffers, _) = gltf::import(&out).unwrap();
+    let names: Vec<&str> = doc.nodes().filter_map(|n| n.name()).collect();
+    assert!(names.contains(&"sun") && names.contains(&"sun_disc"), "{names:?}");
+    let mesh = doc.meshes().find(|m| m.name() == Some("sky_dome")).unwrap();
+    let extras: serde_json::Value =
+        serde_json::from_str(mesh.extras().as_ref().unwrap().get()).unwrap();
+    assert!(extras["achieved_max_de00"].as_f64().unwrap() <= 3.0);
+    assert!(extras.get("sun_disc").is_some(), "{extras}");
+    let prim = mesh.primitives().next().unwrap();
+    let reader = prim.reader(|b| Some(&buffers[b.index()]));
+    let dirs: Vec<[f64; 3]> = reader
+        .read_positions()
+        .unwrap()
+        .map(|p| {
+            let p = p.map(|c| c as f64);
+            let n = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+            p.map(|c| c / n)
+        })
+        .collect();
+    let colours: Vec<[f32; 3]> = reader.read_colors(0).unwrap().into_rgb_f32().collect();
+    let indices: Vec<u32> = reader.read_indices().unwrap().into_u32().collect();
+    let img = image::open(&png).unwrap().to_rgb8();
+    let side = img.width() as f64;
+    let centre = side / 2.0;
+    let radius = centre - (side / 40.0).max(3.0);
+    let (mut checked, mut worst) = (0, 0i32);
+    for py in (0..img.height()).step_by(3) {
+        for px in (0..img.width()).step_by(3) {
+            let dx = (px as f64 + 0.5 - centre) / radius;
+            let dy = (py as f64 + 0.5 - centre) / radius;
+            let r = dx.hypot(dy);
+            if r > 0.98 {
+                continue;
+            }
+            let a = SkyAngles {
+                zenith: r * std::f64::consts::FRAC_PI_2,
+                azimuth: (-dx).atan2(-dy).rem_euclid(std::f64::consts::TAU),
+            };
+            let shown = shown_among(&dirs, &indices, &colours, a.direction());
+            let want = shown.map(domegen::colour::linear_to_srgb8);
+            let got = img.get_pixel(px, py).0;
+            for k in 0..3 {
+                worst = worst.max((got[k] as i32 - want[k] as i32).abs());
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 1800, "{checked} pixels");
+    assert!(worst <= 1, "preview differs from the mesh's colours by {worst}/255");
 }

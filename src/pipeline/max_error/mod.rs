@@ -7,43 +7,54 @@
 //! colour of the direction ([`crate::bake::display_linear_rgb`]); the error is CIEDE2000
 //! between the two ([`crate::colour::delta_e::ciede2000`] of [`crate::colour::delta_e::srgb_to_lab`]).
 //!
-//! **Probe directions** ([`Probes`]): the cell centres of a 0.5° × 0.5° grid in (θ, φ)
-//! (180 × 720 = 129,600 directions, the mean weighted by solid angle, sin θ), plus the
-//! horizon itself every 0.5°, plus a 3° cap around each sun at 0.1° (γ → 0 is where
-//! Preetham's and Hosek–Wilkie's circumsolar terms are steepest). Why that is dense
-//! enough: inside one triangle the interpolation error is a smooth bump vanishing at the
-//! vertices; the meshes chosen for ΔE00 ≈ 1 have columns ≥ 3.9° wide (at most 92
-//! segments, `examples/max_error_frontier.rs`), so each cell holds ≥ 7 probes across
-//! and, where bands are high (≥ 1.5°), ≥ 3 along θ (narrower bands, down to 0.44°, lie
-//! beside the ring moved onto the sun, and their error, ∝ height², is small); the sampled
-//! maximum of a quadratic bump is
-//! at most 1/(2·3)² ≈ 3 % below the true one; the sun, where the bump is sharpest, is
-//! probed 5× finer. The search's winner is then judged again on probes twice as dense
-//! (0.25°, 0.05° at the sun; 4× the directions) and the search repeated on those if
-//! they find more (they did for one of the accuracy report's eight skies, the sun on the
-//! horizon at T = 2: 1.09 against 0.97, and for a Hosek–Wilkie sky at θs = 75°, whose
-//! aureole is sharper); the dense set's figures are the ones recorded.
+//! **Probe directions** ([`Probes`]): the cell centres of a grid in (θ, φ), 0.5° × 0.5°
+//! from the zenith to 75° and 0.1° × 0.5° over the 15° above the horizon
+//! ([`probes::HORIZON_BAND_DEG`]; 150 + 150 rows × 720 columns, the mean weighted by
+//! solid angle), plus the horizon itself every 0.1°, plus a 3° cap around the sun at
+//! 0.1° (γ → 0 is where Preetham's and Hosek–Wilkie's circumsolar terms are steepest);
+//! with several skies each is judged on the grid, the horizon and its own sun's cap
+//! (219,600 directions and the cap). Why that is dense enough: inside one triangle the
+//! interpolation error of a smooth sky is a smooth bump vanishing at the vertices; the
+//! meshes chosen for ΔE00 ≈ 1 have columns ≥ 2° wide (at most 180 segments, single
+//! domes and the time-lapses of `README.md`), so each cell holds ≥ 4 probes across and
+//! ≥ 3 along θ (bands down to 0.44° lie beside the ring moved onto the sun, and their
+//! error, ∝ height², is small); the sampled maximum of a quadratic bump is then at most
+//! 1/(2·3)² ≈ 3 % below the true one. Where the exact sky is itself interpolated (the
+//! physical model's sky-view table, whose rows crowd toward the horizon: at draft
+//! quality 88.5°, 89.3°, 89.8°), the error has a kink at each row and its profile is a
+//! tent some tenths of a degree wide: the 0.1° rows of the horizon band sample it
+//! within 0.05° of its peak (a 0.5° grid found 0.65 where 0.9 was: what made the band
+//! finer). The sun, where the bump is sharpest, is probed 5× finer. The search's winner
+//! is then judged again on probes twice as dense (0.25° and 0.05° rows, 0.05° at the
+//! sun; 4× the directions) and the search repeated on those if they find more (they
+//! did for one of the accuracy report's eight skies, the sun on the horizon at T = 2,
+//! and for a Hosek–Wilkie sky at θs = 75°, whose aureole is sharper); the dense set's
+//! figures are the ones recorded.
 //!
 //! **Placement** ([`Placement::Adapted`]): rings at equal shares of `∫ρ dθ`, ρ the root
 //! of the colour's second difference along θ at the sun's azimuth and ±90°, 180° from it
 //! (the largest over the skies), ([`adaptive::ring_zeniths_from_density`]); for a single
 //! sky, a ring through the sun ([`adaptive::snap_ring_to`]) and the columns turned so one
-//! passes through it. **Search**: segment counts M (multiples of 4, ratio ≈ 2^(1/4)) from 8
+//! passes through it; for several skies (a sequence), columns from north. **Search**: segment counts M (multiples of 4, ratio ≈ 2^(1/4)) from 8
 //! to 2048; for each, the fewest rings N meeting the bound by bisection (N ≤ the previous
 //! M's N, the error falling with M); the fewest vertices `1 + M·N` wins.
 //! [`Placement::Uniform`] searches the M × round(M/4) domes for comparison: bisection on
 //! the ladder, then on every integer M below the first rung that passes.
 
 use crate::bake::{self, display_linear_rgb, Precision};
-use crate::colour::delta_e::{ciede2000, srgb_to_lab};
+use crate::colour::delta_e::srgb_to_lab;
 use crate::colour::Display;
 use crate::error::{Parameter, ParameterError};
 use crate::frame::SkyAngles;
 use crate::geometry::adaptive;
 use crate::geometry::dome::{DomeMesh, DomeSpec};
 use crate::sky::SkyModel;
-use rayon::prelude::*;
-use std::f64::consts::{FRAC_PI_2, TAU};
+use std::f64::consts::FRAC_PI_2;
+
+pub mod probes;
+
+pub use probes::{achieved_on, achieved_on_probes, Achieved, Probes};
+use probes::{achieved_within, judge, reference_lab};
 
 /// Smallest and largest bounds accepted (ΔE00).
 pub const MAX_ERROR_RANGE: (f64, f64) = (0.1, 50.0);
@@ -80,134 +91,6 @@ pub enum Placement {
     Uniform,
     /// Rings by this sky's curvature, a ring and a column through a single sun.
     Adapted,
-}
-
-/// Probe directions with their weights (solid angle; 0 = counts toward the maximum only).
-#[derive(Debug, Clone)]
-pub struct Probes {
-    dirs: Vec<([f64; 3], f64, f64, f64)>,
-}
-
-impl Probes {
-    /// The probes of the module doc at `density` × the base density (1 = 0.5° grid).
-    pub fn new(suns: &[SkyAngles], density: u32) -> Self {
-        let d = density.max(1) as usize;
-        let (rows, cols) = (180 * d, 720 * d);
-        let mut dirs = Vec::with_capacity(rows * cols + cols);
-        for i in 0..rows {
-            let zenith = FRAC_PI_2 * (i as f64 + 0.5) / rows as f64;
-            let w = zenith.sin();
-            for j in 0..cols {
-                let azimuth = TAU * (j as f64 + 0.5) / cols as f64;
-                let dir = SkyAngles { zenith, azimuth }.direction();
-                dirs.push((dir, zenith, azimuth, w));
-            }
-        }
-        for j in 0..cols {
-            let azimuth = TAU * j as f64 / cols as f64;
-            dirs.push((
-                SkyAngles {
-                    zenith: FRAC_PI_2,
-                    azimuth,
-                }
-                .direction(),
-                FRAC_PI_2,
-                azimuth,
-                0.0,
-            ));
-        }
-        let cap = 3f64.to_radians();
-        let step = 0.1f64.to_radians() / d as f64;
-        let n = (cap / step) as i64;
-        for sun in suns {
-            for a in -n..=n {
-                for b in -n..=n {
-                    let (dz, da) = (a as f64 * step, b as f64 * step);
-                    if dz * dz + da * da > cap * cap {
-                        continue;
-                    }
-                    let zenith = (sun.zenith + dz).clamp(0.0, FRAC_PI_2);
-                    let azimuth = (sun.azimuth + da / zenith.sin().max(0.05)).rem_euclid(TAU);
-                    dirs.push((
-                        SkyAngles { zenith, azimuth }.direction(),
-                        zenith,
-                        azimuth,
-                        0.0,
-                    ));
-                }
-            }
-        }
-        Self { dirs }
-    }
-
-    /// How many directions.
-    pub fn len(&self) -> usize {
-        self.dirs.len()
-    }
-
-    /// Whether there are none.
-    pub fn is_empty(&self) -> bool {
-        self.dirs.is_empty()
-    }
-}
-
-/// The exact CIELAB of each probe for one sky.
-fn reference_lab(sky: &dyn SkyModel, display: Display, probes: &Probes) -> Vec<[f64; 3]> {
-    probes
-        .dirs
-        .par_iter()
-        .map(|(d, ..)| srgb_to_lab(display_linear_rgb(sky, display, *d)))
-        .collect()
-}
-
-/// Maximum and solid-angle mean ΔE00 of a mesh's interpolated colours over the probes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Achieved {
-    /// Largest ΔE00 over all probes (and skies).
-    pub max_delta_e00: f64,
-    /// Solid-angle mean ΔE00 (the worst sky's).
-    pub mean_delta_e00: f64,
-}
-
-fn judge(
-    mesh: &DomeMesh,
-    colours: &[[f32; 3]],
-    reference: &[[f64; 3]],
-    probes: &Probes,
-    stop_above: f64,
-) -> Achieved {
-    let (max, sum, wsum) = probes
-        .dirs
-        .par_iter()
-        .zip(reference)
-        .map(|(&(d, zenith, azimuth, w), lab)| {
-            let shown = match adaptive::hit(mesh, d, zenith, azimuth) {
-                Some((t, bw)) => {
-                    let bw = bw.map(|x| x.max(0.0));
-                    let s = bw[0] + bw[1] + bw[2];
-                    let mut c = [0.0f64; 3];
-                    for k in 0..3 {
-                        let v = colours[mesh.indices[3 * t + k] as usize];
-                        for ch in 0..3 {
-                            c[ch] += bw[k] / s * v[ch] as f64;
-                        }
-                    }
-                    c
-                }
-                None => [0.0; 3],
-            };
-            let e = ciede2000(srgb_to_lab(shown), *lab);
-            (e, e * w, w)
-        })
-        .reduce(
-            || (0.0, 0.0, 0.0),
-            |a, b| (a.0.max(b.0), a.1 + b.1, a.2 + b.2),
-        );
-    let _ = stop_above;
-    Achieved {
-        max_delta_e00: max,
-        mean_delta_e00: sum / wsum.max(1e-300),
-    }
 }
 
 /// θ samples of the curvature profile.
@@ -262,15 +145,23 @@ pub struct Tessellation {
     pub candidates: usize,
 }
 
+/// What a candidate is judged on: a sky, its probes and their exact CIELAB.
+type Unit<'a> = (&'a dyn SkyModel, Probes, Vec<[f64; 3]>);
+
 struct Search<'a> {
-    skies: &'a [&'a dyn SkyModel],
+    /// One sky alone (nothing judged on its cap only): it gets a ring and a column.
+    single: Option<&'a dyn SkyModel>,
     display: Display,
     radius_m: f64,
     placement: Placement,
-    probes: Probes,
-    reference: Vec<Vec<[f64; 3]>>,
+    /// The skies on all their probes, then the skies on their sun caps alone.
+    units: Vec<Unit<'a>>,
     rho: Vec<f64>,
     candidates: usize,
+    /// The bound: a candidate is dropped at the first unit, and probe chunk, over it.
+    stop_above: f64,
+    /// The order units are judged in: the last to fail a candidate first.
+    order: Vec<usize>,
 }
 
 impl Search<'_> {
@@ -280,12 +171,12 @@ impl Search<'_> {
             Placement::Uniform => ((1..=n).map(|i| spec.ring_zenith(i)).collect(), 0.0),
             Placement::Adapted => {
                 let mut z = adaptive::ring_zeniths_from_density(&self.rho, n);
-                let offset = match self.skies {
-                    [one] => {
+                let offset = match self.single {
+                    Some(one) => {
                         adaptive::snap_ring_to(&mut z, one.sun().zenith);
                         one.sun().azimuth
                     }
-                    _ => 0.0,
+                    None => 0.0,
                 };
                 (z, offset)
             }
@@ -304,11 +195,18 @@ impl Search<'_> {
             max_delta_e00: 0.0,
             mean_delta_e00: 0.0,
         };
-        for (sky, reference) in self.skies.iter().zip(&self.reference) {
-            let colours = bake::bake_vertex_colours(*sky, &mesh, self.display, Precision::F32);
-            let a = judge(&mesh, &colours, reference, &self.probes, f64::INFINITY);
+        for k in 0..self.order.len() {
+            let i = self.order[k];
+            let (sky, probes, reference) = (self.units[i].0, &self.units[i].1, &self.units[i].2);
+            let colours = bake::bake_vertex_colours(sky, &mesh, self.display, Precision::F32);
+            let a = judge(&mesh, &colours, reference, probes, self.stop_above);
             worst.max_delta_e00 = worst.max_delta_e00.max(a.max_delta_e00);
             worst.mean_delta_e00 = worst.mean_delta_e00.max(a.mean_delta_e00);
+            if a.max_delta_e00 > self.stop_above {
+                // Over the bound: the others need not be judged; this one goes first.
+                self.order[..=k].rotate_right(1);
+                break;
+            }
         }
         Some((worst, mesh, z, off))
     }
@@ -342,30 +240,57 @@ pub fn cheapest(
     bound: MaxError,
     placement: Placement,
 ) -> Option<Tessellation> {
-    let suns: Vec<SkyAngles> = skies.iter().map(|s| s.sun()).collect();
-    let dense = Probes::new(&suns, 2);
-    let dense_reference: Vec<Vec<[f64; 3]>> = skies
-        .iter()
-        .map(|s| reference_lab(*s, display, &dense))
-        .collect();
+    cheapest_for(skies, &[], display, radius_m, bound, placement)
+}
+
+/// [`cheapest`] for `skies` on all their probes and `caps_only` on the cap around their
+/// sun alone ([`Probes::sun_cap`]; a sequence's other frames, whose error near the sun
+/// depends on where between the columns it falls), the rings placed by the curvature of
+/// both. With one sky and no `caps_only`, the ring and column through its sun.
+pub fn cheapest_for(
+    skies: &[&dyn SkyModel],
+    caps_only: &[&dyn SkyModel],
+    display: Display,
+    radius_m: f64,
+    bound: MaxError,
+    placement: Placement,
+) -> Option<Tessellation> {
     let mut candidates = 0;
     // First on the base probes; if the dense ones find more, again on the dense ones.
     for density in [1, 2] {
-        let mut t = search(skies, display, radius_m, bound.get(), placement, density)?;
+        let mut t = search(
+            skies,
+            caps_only,
+            display,
+            radius_m,
+            bound.get(),
+            placement,
+            density,
+        )?;
         candidates += t.candidates;
         t.candidates = candidates;
         let mut worst = Achieved {
             max_delta_e00: 0.0,
             mean_delta_e00: 0.0,
         };
-        for (sky, reference) in skies.iter().zip(&dense_reference) {
-            let colours = bake::bake_vertex_colours(*sky, &t.mesh, display, Precision::F32);
-            let a = judge(&t.mesh, &colours, reference, &dense, f64::INFINITY);
+        // One sky's dense probes at a time (a sequence may bring many skies).
+        let judged = skies.iter().map(|s| (*s, false));
+        for (sky, cap) in judged.chain(caps_only.iter().map(|s| (*s, true))) {
+            let probes = match cap {
+                false => Probes::new(&[sky.sun()], 2),
+                true => Probes::sun_cap(sky.sun(), 2),
+            };
+            let a = achieved_within(&t.mesh, sky, display, &probes, bound.get());
             worst.max_delta_e00 = worst.max_delta_e00.max(a.max_delta_e00);
-            worst.mean_delta_e00 = worst.mean_delta_e00.max(a.mean_delta_e00);
+            if !cap {
+                worst.mean_delta_e00 = worst.mean_delta_e00.max(a.mean_delta_e00);
+                t.probes = probes.len();
+            }
+            if a.max_delta_e00 > bound.get() {
+                break;
+            }
         }
         t.achieved = worst;
-        t.probes = dense.len();
         if worst.max_delta_e00 <= bound.get() {
             return Some(t);
         }
@@ -373,30 +298,42 @@ pub fn cheapest(
     None
 }
 
-fn search(
-    skies: &[&dyn SkyModel],
+fn search<'a>(
+    skies: &[&'a dyn SkyModel],
+    caps_only: &[&'a dyn SkyModel],
     display: Display,
     radius_m: f64,
     bound: f64,
     placement: Placement,
     density: u32,
 ) -> Option<Tessellation> {
-    let suns: Vec<SkyAngles> = skies.iter().map(|s| s.sun()).collect();
-    let probes = Probes::new(&suns, density);
-    let reference = skies
+    // Each sky on the grid, the horizon and its own sun's cap; the others on the cap.
+    let full = skies.iter().map(|s| (*s, Probes::new(&[s.sun()], density)));
+    let caps = caps_only
         .iter()
-        .map(|s| reference_lab(*s, display, &probes))
+        .map(|s| (*s, Probes::sun_cap(s.sun(), density)));
+    let units: Vec<Unit<'a>> = full
+        .chain(caps)
+        .map(|(s, p)| {
+            let r = reference_lab(s, display, &p);
+            (s, p, r)
+        })
         .collect();
-    let rho = curvature_density(skies, display);
+    let all: Vec<&dyn SkyModel> = skies.iter().chain(caps_only).copied().collect();
+    let rho = curvature_density(&all, display);
     let mut s = Search {
-        skies,
+        single: match (skies, caps_only) {
+            ([one], []) => Some(*one),
+            _ => None,
+        },
         display,
         radius_m,
         placement,
-        probes,
-        reference,
+        order: (0..units.len()).collect(),
+        units,
         rho,
         candidates: 0,
+        stop_above: bound,
     };
     let ok = |a: &Achieved| a.max_delta_e00 <= bound;
     let mut best: Option<(u64, Achieved, DomeMesh, Vec<f64>, f64)> = None;
@@ -470,24 +407,10 @@ fn search(
             ring_zeniths,
             azimuth_offset,
             achieved,
-            probes: s.probes.len(),
+            probes: s.units.first().map_or(0, |u| u.1.len()),
             candidates: s.candidates,
         },
     )
-}
-
-/// Judges a given mesh against `sky` on probes `density` × the base density (the
-/// check that the search's probes were dense enough).
-pub fn achieved_on(
-    mesh: &DomeMesh,
-    sky: &dyn SkyModel,
-    display: Display,
-    density: u32,
-) -> Achieved {
-    let probes = Probes::new(&[sky.sun()], density);
-    let reference = reference_lab(sky, display, &probes);
-    let colours = bake::bake_vertex_colours(sky, mesh, display, Precision::F32);
-    judge(mesh, &colours, &reference, &probes, f64::INFINITY)
 }
 
 /// The provenance entries of a `--max-error` dome (`extras`).
@@ -520,18 +443,19 @@ pub fn extras(bound: MaxError, t: &Tessellation) -> Vec<(&'static str, serde_jso
     ]
 }
 
-/// Writes the cheapest vertex-coloured dome meeting `bound` for `sky` through the one
-/// write path (plan, stage, read back, verify, commit), with the achieved errors and the
-/// ring placement in the extras; `settings.dome`'s segments and rings are replaced by the
-/// search's. Returns the tessellation and the file size.
+/// Writes the cheapest vertex-coloured dome meeting `bound` for `sky`, and the extra
+/// outputs asked for (preview, environment map, `.osgt`, terrain, sun light and disc),
+/// through the one write path ([`super::dome::generate_on`]: plan, stage, read back,
+/// verify, commit together), with the achieved errors and the ring placement in the
+/// extras; `settings.dome`'s segments and rings are replaced by the search's. Every
+/// output path is checked before the search. Returns the tessellation and the report.
 pub fn write_dome(
     sky: &dyn SkyModel,
     settings: &super::dome::DomeSettings,
     bound: MaxError,
     path: &std::path::Path,
-) -> Result<(Tessellation, usize), crate::error::Error> {
-    use super::dome::{bake, content, provenance_of};
-    use crate::export::{glb, stage};
+    outputs: &super::dome::Extras,
+) -> Result<(Tessellation, super::dome::Report), crate::error::Error> {
     if settings.texture.is_some() {
         return Err(ParameterError::new(
             Parameter::MaxError,
@@ -541,7 +465,11 @@ pub fn write_dome(
         )
         .into());
     }
-    let targets = stage::plan(&[path])?;
+    let mut paths = vec![path];
+    paths.extend(outputs.preview.as_ref().map(|p| p.path.as_path()));
+    paths.extend(outputs.environment.as_ref().map(|e| e.path.as_path()));
+    paths.extend(outputs.osgt.as_deref());
+    crate::export::stage::plan(&paths)?;
     let t = cheapest(
         &[sky],
         settings.display(),
@@ -549,25 +477,26 @@ pub fn write_dome(
         bound,
         Placement::Adapted,
     )
-    .ok_or_else(|| {
-        ParameterError::new(
-            Parameter::MaxError,
-            bound.get(),
-            "a bound that 2048 segments can meet",
-            "no dome up to 2048 segments meets it for this sky",
-        )
-    })?;
+    .ok_or_else(|| not_met(bound, "this sky"))?;
     let mut settings = *settings;
     settings.dome = *t.mesh.spec();
-    let baked = bake(sky, &t.mesh, &settings)?;
-    let mut extras = provenance_of(sky, &settings, &baked);
-    for (k, v) in self::extras(bound, &t) {
-        extras.insert(k.into(), v);
-    }
-    let c = content(&t.mesh, &baked, &settings, &extras);
-    let bytes = glb::encode(&c).map_err(crate::error::Error::Encode)?;
-    let mut tx = stage::Transaction::new();
-    tx.stage(&targets[0], &bytes, |read| glb::verify(read, &c))?;
-    tx.commit()?;
-    Ok((t, bytes.len()))
+    let report = super::dome::generate_on(
+        sky,
+        Some(&t.mesh),
+        &settings,
+        path,
+        outputs,
+        &extras(bound, &t),
+    )?;
+    Ok((t, report))
+}
+
+/// The error when no dome up to [`SEARCH_SEGMENTS_MAX`] segments meets `bound` for `what`.
+pub fn not_met(bound: MaxError, what: &str) -> ParameterError {
+    ParameterError::new(
+        Parameter::MaxError,
+        bound.get(),
+        "a bound that 2048 segments can meet",
+        format!("no dome up to 2048 segments meets it for {what}"),
+    )
 }
