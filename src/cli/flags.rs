@@ -163,7 +163,8 @@ pub struct DomeFlags {
     /// Choose the cheapest dome (segments, rings, ring placement, a ring and a column
     /// through the sun) whose interpolated vertex colours stay within this CIEDE2000 of
     /// the exact sky (1 = just visible), 0.1 to 50; the achieved maximum and mean are
-    /// recorded in the extras. Single vertex-coloured domes only.
+    /// recorded in the extras. Vertex colours only; a time-lapse gets one mesh for every
+    /// frame, chosen for its worst frames and checked against each.
     #[arg(long, value_name = "DE00", conflicts_with_all = ["segments", "rings", "texture"])]
     pub max_error: Option<f64>,
 

@@ -44,6 +44,8 @@ pub struct TimelapseArgs {
     pub model: Model,
     pub settings: DomeSettings,
     pub options: timelapse::RunOptions,
+    /// `--max-error`: one mesh for every frame, searched for this bound.
+    pub max_error: Option<domegen::pipeline::max_error::MaxError>,
 }
 
 /// What to run.

@@ -38,9 +38,12 @@ pub(super) fn validate_timelapse(
     m: &clap::ArgMatches,
 ) -> Result<TimelapseArgs, String> {
     refuse_idle_flags(m, &t.dome, false)?;
-    if t.dome.max_error.is_some() {
-        return Err("--max-error is for single domes (time-lapse: not yet)".into());
-    }
+    let max_error = t
+        .dome
+        .max_error
+        .map(domegen::pipeline::max_error::MaxError::new)
+        .transpose()
+        .map_err(|e| usage(&e))?;
     let (model, settings) = dome_settings(&t.dome, t.elevation.max(0.0))?;
     let (lo, hi) = ELEVATION_RANGE_M;
     if !(lo..=hi).contains(&t.elevation) {
@@ -127,6 +130,7 @@ pub(super) fn validate_timelapse(
             night: t.night,
             overwrite: t.overwrite,
         },
+        max_error,
     })
 }
 
@@ -138,9 +142,25 @@ pub(super) fn run_timelapse(t: &TimelapseArgs) -> Result<String, Error> {
             source,
         })?;
     }
-    let r = timelapse::run(&t.sequence, &t.model, &t.settings, &t.options)?;
+    let r = match t.max_error {
+        Some(b) => timelapse::run_max_error(&t.sequence, &t.model, &t.settings, &t.options, b)?,
+        None => timelapse::run(&t.sequence, &t.model, &t.settings, &t.options)?,
+    };
+    let chosen = match &r.max_error {
+        Some(c) => format!(
+            "; one mesh for every frame: {} segments x {} rings ({} vertices), worst frame max ΔE00 {:.3} (bound {}), {} frames searched in {} passes",
+            c.segments,
+            c.rings,
+            c.vertices,
+            c.worst_de00,
+            t.max_error.map_or(0.0, |b| b.get()),
+            c.searched.len(),
+            c.passes
+        ),
+        None => String::new(),
+    };
     Ok(format!(
-        "wrote {} of {} frames to {} in {:.2} s ({} kept, {} below the horizon, {} left to other shards); manifest {}",
+        "wrote {} of {} frames to {} in {:.2} s ({} kept, {} below the horizon, {} left to other shards); manifest {}{chosen}",
         r.count(S::Written),
         r.statuses.len(),
         t.options.out_dir.display(),

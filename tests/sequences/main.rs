@@ -4,5 +4,6 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod max_error;
 mod solar;
 mod timelapse;

@@ -45,9 +45,14 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 mod folder;
+mod max_error;
 mod sequence;
 
 pub use folder::*;
+pub use max_error::{
+    choose_sequence_mesh, ChosenMesh, FrameAchieved, SequenceMesh, ADDED_PER_PASS, DENSE_SHARE,
+    NEIGHBOUR_DEG, SPREAD_DEG,
+};
 pub use sequence::*;
 
 /// How to run a sequence.
@@ -112,6 +117,8 @@ pub struct Summary {
     pub elapsed: Duration,
     /// Where the manifest went.
     pub manifest: PathBuf,
+    /// With `--max-error`, the mesh chosen for every frame.
+    pub max_error: Option<ChosenMesh>,
 }
 
 impl Summary {
@@ -185,6 +192,30 @@ pub fn run(
     settings: &DomeSettings,
     options: &RunOptions,
 ) -> Result<Summary, Error> {
+    run_with(sequence, model, settings, options, None)
+}
+
+/// [`run`] with `--max-error`: every frame on the one mesh [`choose_sequence_mesh`]
+/// picks for the whole sequence (so every shard and a resumed run pick the same);
+/// `settings.dome`'s segments and rings are replaced by the chosen mesh's, and each
+/// frame's extras and the manifest record what that frame achieves on it.
+pub fn run_max_error(
+    sequence: &Sequence,
+    model: &Model,
+    settings: &DomeSettings,
+    options: &RunOptions,
+    bound: crate::pipeline::max_error::MaxError,
+) -> Result<Summary, Error> {
+    run_with(sequence, model, settings, options, Some(bound))
+}
+
+fn run_with(
+    sequence: &Sequence,
+    model: &Model,
+    settings: &DomeSettings,
+    options: &RunOptions,
+    bound: Option<crate::pipeline::max_error::MaxError>,
+) -> Result<Summary, Error> {
     let started = Instant::now();
     settings.check()?;
     if !options.out_dir.is_dir() {
@@ -197,15 +228,51 @@ pub fn run(
     let manifest_target = stage::check_output_path(&manifest_path)?;
     // One run per folder; stale temporary files of killed runs are swept here.
     let _lock = FolderLock::acquire(&options.out_dir, Mode::Exclusive)?;
-    let new_identity = identity(&manifest_json(sequence, model, settings, &[], &[]));
-    let recorded = check_folder(sequence, &new_identity, options)?;
-
-    let mesh = DomeMesh::new(settings.dome);
     let suns: Vec<solar::SolarPosition> = sequence
         .frames()
         .iter()
         .map(|f| sequence.sun_at(f))
         .collect();
+    // With --max-error the mesh, and so the identity, comes from the whole sequence.
+    let chosen = bound
+        .map(|b| choose_sequence_mesh(model, settings, &suns, options.night, b))
+        .transpose()?;
+    let chosen_settings;
+    let settings = match &chosen {
+        Some(c) => {
+            chosen_settings = DomeSettings {
+                dome: *c.mesh().spec(),
+                ..*settings
+            };
+            &chosen_settings
+        }
+        None => settings,
+    };
+    let manifest_of = |suns: &[solar::SolarPosition], statuses: &[FrameStatus]| {
+        let mut m = manifest_json(sequence, model, settings, suns, statuses);
+        if let Some(c) = &chosen {
+            c.annotate_manifest(&mut m);
+        }
+        m
+    };
+    let extras_of = |frame: &FrameTime, sun: &solar::SolarPosition, sky: &dyn SkyModel| {
+        let mut m = frame_extras(sequence, frame, sun, sky, settings);
+        if let Some(c) = &chosen {
+            c.add_frame_extras(&mut m, frame.index);
+        }
+        m
+    };
+    let new_identity = identity(&manifest_of(&[], &[]));
+    let recorded = check_folder(sequence, &new_identity, options)?;
+
+    let built;
+    let mesh = match &chosen {
+        Some(c) => c.mesh(),
+        None => {
+            built = DomeMesh::new(settings.dome);
+            &built
+        }
+    };
     let bar = if options.progress && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         let owned = sequence
             .frames()
@@ -243,7 +310,7 @@ pub fn run(
         if !options.shard.owns(frame.index) {
             return Ok((FrameStatus::Missing, None)); // settled by the scan below
         }
-        let mut extras = frame_extras(sequence, frame, sun, sky.as_ref(), settings);
+        let mut extras = extras_of(frame, sun, sky.as_ref());
         if options.resume {
             let old = recorded.get(&name).map(String::as_str);
             if let Some(h) = is_valid_frame(&path, &extras, mesh.vertex_count(), old) {
@@ -260,7 +327,7 @@ pub fn run(
             (Some(s), true) => Some(DiscOverlay::new(s)),
             _ => None,
         };
-        let baked = generate::bake_with_disc(sky.as_ref(), &mesh, settings, overlay.as_ref())?;
+        let baked = generate::bake_with_disc(sky.as_ref(), mesh, settings, overlay.as_ref())?;
         if let Some(hdr) = generate::hdr_extras(&baked) {
             extras.insert("hdr".into(), hdr);
         }
@@ -276,7 +343,7 @@ pub fn run(
             _ => None,
         };
         let content_of = |extras: &'_ serde_json::Map<String, serde_json::Value>| {
-            let mut content = generate::content(&mesh, &baked, settings, extras);
+            let mut content = generate::content(mesh, &baked, settings, extras);
             content.sun_light = light.as_ref().map(|l| l.content());
             content.sun_disc = disc_node.as_ref().map(|d| d.content());
             glb::encode(&content).map_err(Error::Encode)
@@ -290,7 +357,7 @@ pub fn run(
         };
         extras.insert(BIN_HASH_KEY.into(), bin_hash.into());
         let bytes = content_of(&extras)?;
-        let mut content = generate::content(&mesh, &baked, settings, &extras);
+        let mut content = generate::content(mesh, &baked, settings, &extras);
         content.sun_light = light.as_ref().map(|l| l.content());
         content.sun_disc = disc_node.as_ref().map(|d| d.content());
         // The same checks as every output: devices, FIFOs, symlinks, names.
@@ -335,7 +402,7 @@ pub fn run(
                         model.conditions().turbidity,
                     )),
                 };
-                let extras = frame_extras(sequence, frame, sun, sky.as_ref(), settings);
+                let extras = extras_of(frame, sun, sky.as_ref());
                 let old = recorded.get(&name).map(String::as_str);
                 if let Some(h) = is_valid_frame(&path, &extras, mesh.vertex_count(), old) {
                     *status = FrameStatus::Present;
@@ -369,7 +436,7 @@ pub fn run(
         }
     }
 
-    let mut manifest = manifest_json(sequence, model, settings, &suns, &statuses);
+    let mut manifest = manifest_of(&suns, &statuses);
     if let Some(list) = manifest["frames"].as_array_mut() {
         for (entry, hash) in list.iter_mut().zip(&hashes) {
             entry["sha256"] = hash.clone().into();
@@ -391,5 +458,6 @@ pub fn run(
         statuses,
         elapsed: started.elapsed(),
         manifest: manifest_path,
+        max_error: chosen.as_ref().map(SequenceMesh::chosen),
     })
 }
