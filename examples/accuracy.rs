@@ -22,6 +22,11 @@
 //!   the error measurement (which uses all cores) and interleaved across configurations
 //!   (see [`time_all`]), since the machine may be shared.
 //!
+//! - **`--max-error` frontier** ([`frontier`], `examples/accuracy_frontier/mod.rs`): for
+//!   the bounds [`FRONTIER_BOUNDS`], the vertices `--max-error` needs per sky against the
+//!   smallest uniform M × M/4 dome meeting the same bound; a table and the plot's lower
+//!   panel.
+//!
 //! It also prototypes three other vertex placements with the library's topology and
 //! measures them on the same plot: rings where this sky's colour curves fastest along θ
 //! ([`adaptive_ring_zeniths`] of [`curvature_density`]), one sun-independent
@@ -42,6 +47,12 @@ use std::f64::consts::{FRAC_PI_2, TAU};
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::{Duration, Instant};
+
+#[path = "accuracy_frontier/mod.rs"]
+mod frontier;
+
+/// The ΔE00 bounds of the `--max-error` frontier.
+const FRONTIER_BOUNDS: [f64; 3] = [1.0, 2.0, 4.0];
 
 /// Sun zenith angles, degrees: high, mid, low, on the horizon.
 const SUN_ZENITHS_DEG: [f64; 4] = [20.0, 50.0, 80.0, 90.0];
@@ -1383,7 +1394,12 @@ fn texels(r: &Row) -> usize {
     }
 }
 
-fn plot(rows: &[Row], floor: &[SunStats], path: &Path) -> Result<(), Box<dyn std::error::Error>> {
+fn plot(
+    rows: &[Row],
+    floor: &[SunStats],
+    front: &[frontier::FrontierRow],
+    path: &Path,
+) -> Result<(), Box<dyn std::error::Error>> {
     use plotters::prelude::*;
     use plotters::style::{register_font, FontStyle};
     // Text needs a font and plotters' ab_glyph backend finds none by itself: DejaVu
@@ -1400,12 +1416,19 @@ fn plot(rows: &[Row], floor: &[SunStats], path: &Path) -> Result<(), Box<dyn std
         Group::Fixed => RGBColor(255, 127, 14),
         Group::SunAligned => RGBColor(227, 119, 194),
     };
-    let (w, h) = (2000u32, 1000u32);
+    let (w, h) = (2000u32, 1700u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         root.fill(&WHITE)?;
-        let (left, right) = root.split_horizontally(w / 2);
+        let (top, bottom) = root.split_vertically(1000);
+        let uniform_line: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r.config.group == Group::Segments)
+            .map(|r| (r.time.vertices as f64, r.worst().de))
+            .collect();
+        frontier::draw(&bottom.margin(0, 0, 300, 300), front, &uniform_line)?;
+        let (left, right) = top.split_horizontally(w / 2);
         let tmin = rows
             .iter()
             .map(|r| r.time.total)
@@ -1659,8 +1682,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             )
         })
         .collect();
-    plot(&rows, &floor, Path::new("out/accuracy.png"))?;
-    let md = markdown(
+    let t = Instant::now();
+    println!("--max-error frontier, bounds {FRONTIER_BOUNDS:?} ...");
+    print!("{}", frontier::table_header());
+    let front = frontier::frontier(&FRONTIER_BOUNDS);
+    println!("frontier in {:.1} s", t.elapsed().as_secs_f64());
+    plot(&rows, &floor, &front, Path::new("out/accuracy.png"))?;
+    let mut md = markdown(
         &rows,
         &kernel,
         &floor,
@@ -1668,6 +1696,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &suns,
         (start.elapsed(), samples.len(), &load_start),
     );
+    md += "\n## The `--max-error` frontier\n\n";
+    md += &frontier::markdown(&front);
     std::fs::write("out/accuracy.md", md)?;
     println!(
         "wrote out/accuracy.md and out/accuracy.png in {:.1} s",
