@@ -456,10 +456,8 @@ pub fn generate_with(
     generate_on(sky, None, settings, path, outputs, &[])
 }
 
-/// [`generate_with`] on a given `mesh` (`None`: the mesh of `settings.dome`, built after
-/// the paths are checked), with `more_extras` added to the dome's extras. For meshes the
-/// library's [`DomeMesh::new`] does not build: the `--max-error` domes, whose
-/// `settings.dome` must be the mesh's spec.
+/// [`generate_with`] on `mesh` (`None`: `settings.dome`'s, built after the paths are
+/// checked; a `--max-error` mesh's spec must be `settings.dome`), `more_extras` added.
 pub fn generate_on(
     sky: &dyn SkyModel,
     mesh: Option<&DomeMesh>,

@@ -5,7 +5,8 @@
 //! 0.2° in φ and 0.2° in θ, 0.04° over the 15° above the horizon; the horizon every
 //! 0.1°, halfway between the library's; a 0.02° grid within 2° of the sun), against the exact sky
 //! rebuilt from the frame's own extras. Also: the conflicting flags are refused, a
-//! resumed run keeps and redoes frames byte for byte, and shards choose the same mesh.
+//! resumed run keeps and redoes frames byte for byte, and shards choose the same mesh
+//! whatever their thread count.
 
 use crate::common::domegen;
 use domegen::bake::display_linear_rgb;
@@ -518,15 +519,18 @@ fn a_resumed_run_keeps_the_frames_and_redoes_a_lost_one_identically() {
 }
 
 #[test]
-fn shards_choose_the_same_mesh_and_make_the_same_frames() {
+fn shards_choose_the_same_mesh_and_make_the_same_frames_on_any_thread_count() {
     let (full, _) = full_run();
     let dir = tempfile::tempdir().unwrap();
     let originals = frame_files(&full.path().join("full"));
     let mut seen = 0;
     for k in 1..=2 {
         let folder = format!("part{k}");
+        // One shard on one thread: the choice must not depend on the thread count.
+        let jobs = if k == 1 { "1" } else { "0" };
+        let shard = format!("{k}/2");
         run(
-            &["--shard", &format!("{k}/2"), "--out-dir", &folder],
+            &["--shard", &shard, "--jobs", jobs, "--out-dir", &folder],
             dir.path(),
         );
         let part = dir.path().join(&folder);

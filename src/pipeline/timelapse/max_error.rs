@@ -19,15 +19,16 @@
 //! curvature over all frames, columns from north: a moving sun gets no ring or column of
 //! its own, and where it falls between the columns changes from frame to frame and with
 //! every candidate, so each frame's cap is in every judgement; the rest of a frame's sky
-//! changes smoothly with the sun, which a few frames represent); judge **every** frame on its
-//! own base probes (0.5° grid, the horizon, a 0.1° cap around its sun:
-//! [`crate::pipeline::max_error::Probes`]) and judge again on probes twice as dense
-//! every frame whose base maximum comes within [`DENSE_SHARE`] of the bound; if any
-//! frame exceeds the bound, add the worst ones (up to [`ADDED_PER_PASS`], worst first,
-//! suns [`NEIGHBOUR_DEG`] apart) to the set and search again. A candidate is dropped at
-//! the first frame (or cap) over the bound, judged in the order they last failed. The loop ends when every frame meets the
-//! bound (each added frame is one the set did not hold, so it ends); what it records
-//! per frame is that frame's own measurement on the chosen mesh.
+//! changes smoothly with the sun, which a few frames represent); judge **every** frame
+//! on its own base probes (the grid, 0.1° rows over the 15° above the horizon, the
+//! horizon, a 0.1° cap around its sun: [`crate::pipeline::max_error::Probes`]) and
+//! again on probes twice as dense every frame whose base maximum comes within
+//! [`DENSE_SHARE`] of the bound; if any frame exceeds the bound, add the worst ones (up
+//! to [`ADDED_PER_PASS`], worst first, suns [`NEIGHBOUR_DEG`] apart) to the set and
+//! search again. A candidate is dropped at the first frame (or cap) over the bound,
+//! judged in the order they last failed. The loop ends when every frame meets the bound
+//! (each added frame is one the set did not hold, so it ends); what it records per frame
+//! is that frame's own measurement on the chosen mesh, on the densest probes it got.
 //!
 //! **Deterministic**: the choice depends only on the whole sequence (never on the shard)
 //! and every sum runs in a fixed order, so shards and resumed runs choose the same mesh
@@ -39,7 +40,7 @@ use crate::sky::night::NightSky;
 
 /// Frames whose base-probe maximum exceeds this share of the bound are judged again on
 /// probes twice as dense (the base probes found up to 12 % less than the dense ones for
-/// a sun on the horizon, `max_error.rs`; 0.85 leaves room for that).
+/// a sun on the horizon, `pipeline/max_error/mod.rs`; 0.85 leaves room for that).
 pub const DENSE_SHARE: f64 = 0.85;
 
 /// Angular distance (degrees) of the second starting frame's sun from the first's: the
@@ -210,9 +211,9 @@ pub fn choose_sequence_mesh(
             .filter(|i| !searched.contains(i))
             .collect();
         if over.is_empty() && !over_all.is_empty() {
-            // A searched frame over the bound on its own base probes (the search met it
-            // on the dense ones only): adding frames cannot help.
-            return Err(me::not_met(bound, "every probe set of the searched frames").into());
+            // A searched frame over the bound on its own probes, which the search met:
+            // cannot happen (kept so the loop cannot spin); adding frames cannot help.
+            return Err(me::not_met(bound, "the searched frames on their own probes").into());
         }
         if over.is_empty() {
             return Ok(SequenceMesh {
@@ -271,7 +272,7 @@ impl SequenceMesh {
             ("max_error_de00", self.bound.get().into()),
             (
                 "ring_placement",
-                "curvature over the searched frames of the sequence; columns from north".into(),
+                "curvature over every frame of the sequence; columns from north".into(),
             ),
             (
                 "azimuth_offset_deg",

@@ -233,10 +233,16 @@ fn run_with(
         .iter()
         .map(|f| sequence.sun_at(f))
         .collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()
+        .map_err(|e| Error::ThreadPool(e.to_string()))?;
     // With --max-error the mesh, and so the identity, comes from the whole sequence.
-    let chosen = bound
-        .map(|b| choose_sequence_mesh(model, settings, &suns, options.night, b))
-        .transpose()?;
+    let chosen = pool.install(|| {
+        bound
+            .map(|b| choose_sequence_mesh(model, settings, &suns, options.night, b))
+            .transpose()
+    })?;
     let chosen_settings;
     let settings = match &chosen {
         Some(c) => {
@@ -368,10 +374,6 @@ fn run_with(
         bar.inc(1);
         Ok((FrameStatus::Written, Some(sha256_hex(&bytes))))
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads)
-        .build()
-        .map_err(|e| Error::ThreadPool(e.to_string()))?;
     let rendered: Vec<Rendered> = pool.install(|| {
         sequence
             .frames()
