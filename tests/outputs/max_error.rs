@@ -225,7 +225,14 @@ fn extra_outputs_come_with_the_chosen_mesh() {
     let dir = tempfile::tempdir().unwrap();
     let (out, png) = (dir.path().join("sky.glb"), dir.path().join("sky.png"));
     let r = Command::new(exe)
-        .args(["--sun", "55,140", "--max-error", "3", "--sun-light", "--sun-disc"])
+        .args([
+            "--sun",
+            "55,140",
+            "--max-error",
+            "3",
+            "--sun-light",
+            "--sun-disc",
+        ])
         .arg("--preview")
         .arg(&png)
         .args(["--preview-size", "160"])
@@ -237,7 +244,10 @@ fn extra_outputs_come_with_the_chosen_mesh() {
     assert!(stdout.contains("preview"), "{stdout}");
     let (doc, buffers, _) = gltf::import(&out).unwrap();
     let names: Vec<&str> = doc.nodes().filter_map(|n| n.name()).collect();
-    assert!(names.contains(&"sun") && names.contains(&"sun_disc"), "{names:?}");
+    assert!(
+        names.contains(&"sun") && names.contains(&"sun_disc"),
+        "{names:?}"
+    );
     let mesh = doc.meshes().find(|m| m.name() == Some("sky_dome")).unwrap();
     let extras: serde_json::Value =
         serde_json::from_str(mesh.extras().as_ref().unwrap().get()).unwrap();
@@ -283,5 +293,8 @@ fn extra_outputs_come_with_the_chosen_mesh() {
         }
     }
     assert!(checked > 1800, "{checked} pixels");
-    assert!(worst <= 1, "preview differs from the mesh's colours by {worst}/255");
+    assert!(
+        worst <= 1,
+        "preview differs from the mesh's colours by {worst}/255"
+    );
 }
