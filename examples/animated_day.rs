@@ -64,7 +64,8 @@ fn main() {
             };
             let mut summary = None;
             let t = median_ms(runs, || {
-                summary = Some(write_animation(&sequence, &model, &settings, &options).unwrap());
+                summary =
+                    Some(write_animation(&sequence, &model, &settings, &options, None).unwrap());
             });
             let s = summary.unwrap();
             println!(

@@ -38,9 +38,12 @@ pub(super) fn validate_timelapse(
     m: &clap::ArgMatches,
 ) -> Result<TimelapseArgs, String> {
     refuse_idle_flags(m, &t.dome, false)?;
-    if t.dome.max_error.is_some() {
-        return Err("--max-error is for single domes (time-lapse: not yet)".into());
-    }
+    let max_error = t
+        .dome
+        .max_error
+        .map(domegen::pipeline::max_error::MaxError::new)
+        .transpose()
+        .map_err(|e| usage(&e))?;
     let (model, settings) = dome_settings(&t.dome, t.elevation.max(0.0))?;
     let (lo, hi) = ELEVATION_RANGE_M;
     if !(lo..=hi).contains(&t.elevation) {
@@ -147,6 +150,7 @@ pub(super) fn validate_timelapse(
         },
         write_frames,
         animate,
+        max_error,
     })
 }
 
@@ -195,12 +199,30 @@ pub(super) fn run_timelapse(t: &TimelapseArgs) -> Result<String, Error> {
             source,
         })?;
     }
+    // With --max-error one mesh serves every frame and the animation: chosen once.
+    let chosen = match t.max_error {
+        Some(b) => Some(timelapse::choose_mesh(
+            &t.sequence,
+            &t.model,
+            &t.settings,
+            t.options.night,
+            b,
+            t.options.threads,
+        )?),
+        None => None,
+    };
     let mut lines = Vec::new();
     if t.write_frames {
-        lines.push(run_frames(t)?);
+        lines.push(run_frames(t, chosen.as_ref())?);
     }
     if let Some(a) = &t.animate {
-        let r = timelapse::animate::write_animation(&t.sequence, &t.model, &t.settings, a)?;
+        let r = timelapse::animate::write_animation(
+            &t.sequence,
+            &t.model,
+            &t.settings,
+            a,
+            chosen.as_ref(),
+        )?;
         let mut line = format!(
             "wrote {} ({} keyframes, {} bytes, {} bytes per keyframe, {} displacements) in {:.2} s",
             r.path.display(),
@@ -216,16 +238,42 @@ pub(super) fn run_timelapse(t: &TimelapseArgs) -> Result<String, Error> {
                 r.gaps.len()
             ));
         }
+        if let Some(c) = &chosen {
+            line.push_str(&chosen_line(&c.chosen(), c.bound.get()));
+        }
         lines.push(line);
     }
     Ok(lines.join("\n"))
 }
 
-fn run_frames(t: &TimelapseArgs) -> Result<String, Error> {
+/// The output line's account of a `--max-error` mesh.
+fn chosen_line(c: &timelapse::ChosenMesh, bound: f64) -> String {
+    format!(
+        "; one mesh for every frame: {} segments x {} rings ({} vertices), worst frame max ΔE00 {:.3} (bound {bound}), {} frames searched in {} passes",
+        c.segments,
+        c.rings,
+        c.vertices,
+        c.worst_de00,
+        c.searched.len(),
+        c.passes
+    )
+}
+
+fn run_frames(
+    t: &TimelapseArgs,
+    chosen: Option<&timelapse::SequenceMesh>,
+) -> Result<String, Error> {
     use timelapse::FrameStatus as S;
-    let r = timelapse::run(&t.sequence, &t.model, &t.settings, &t.options)?;
+    let r = match chosen {
+        Some(c) => timelapse::run_on_mesh(&t.sequence, &t.model, &t.settings, &t.options, c)?,
+        None => timelapse::run(&t.sequence, &t.model, &t.settings, &t.options)?,
+    };
+    let chosen = match (&r.max_error, chosen) {
+        (Some(c), Some(m)) => chosen_line(c, m.bound.get()),
+        _ => String::new(),
+    };
     Ok(format!(
-        "wrote {} of {} frames to {} in {:.2} s ({} kept, {} below the horizon, {} left to other shards); manifest {}",
+        "wrote {} of {} frames to {} in {:.2} s ({} kept, {} below the horizon, {} left to other shards); manifest {}{chosen}",
         r.count(S::Written),
         r.statuses.len(),
         t.options.out_dir.display(),

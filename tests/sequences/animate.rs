@@ -606,3 +606,58 @@ fn what_an_animated_file_cannot_hold_is_refused() {
         "no side effects"
     );
 }
+
+/// `--max-error` with `--animate`: the animated file is on the frames' own mesh (the
+/// one chosen for the whole sequence), base + delta reproduces every frame file's
+/// `COLOR_0`, and each keyframe records the ΔE00 its frame file records.
+#[test]
+fn max_error_animation_is_on_the_frames_mesh() {
+    const BOUND: f64 = 2.0;
+    let dir = tempfile::tempdir().unwrap();
+    let mut args: Vec<&str> = crate::timelapse::GOLDEN.to_vec();
+    args.extend_from_slice(&[
+        "-07:00",
+        "--no-progress",
+        "--start",
+        "07:00",
+        "--end",
+        "17:00",
+        "--step",
+        "2h",
+        "--max-error",
+        "2",
+        "--sun-light",
+        "--out-dir",
+        "frames",
+        "--animate",
+        "day.glb",
+    ]);
+    ok(&args, dir.path());
+    let n = check_against_frames(dir.path(), "day.glb", SNORM16_CODE);
+    assert!(n >= 5, "{n} keyframes");
+    let glb = Glb::read(&dir.path().join("day.glb"));
+    let manifest: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("frames/manifest.json")).unwrap(),
+    )
+    .unwrap();
+    let block = &glb.extras()["animation"]["max_error"];
+    assert_eq!(
+        block, &manifest["dome"]["max_error"],
+        "the animated file records the manifest's choice"
+    );
+    let worst = block["achieved_max_de00"].as_f64().unwrap();
+    assert!(worst <= BOUND, "worst frame ΔE00 {worst} > bound {BOUND}");
+    for key in keyframes(&glb) {
+        let frame = &manifest["frames"][key["frame"].as_u64().unwrap() as usize];
+        assert_eq!(
+            key["achieved_max_de00"], frame["achieved_max_de00"],
+            "keyframe {key} against frame {frame}"
+        );
+        assert!(key["achieved_max_de00"].as_f64().unwrap() <= BOUND);
+    }
+    assert_eq!(
+        glb.extras()["segments"],
+        manifest["dome"]["segments"],
+        "the file names the chosen mesh's segments"
+    );
+}

@@ -5,5 +5,6 @@
 mod common;
 
 mod animate;
+mod max_error;
 mod solar;
 mod timelapse;

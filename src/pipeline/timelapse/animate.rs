@@ -26,15 +26,14 @@
 //!   With the sun below the horizon the intensity is 0 and the colour holds the nearest
 //!   lit keyframe's.
 
-use super::{frame_extras, frame_sky, in_domain, Sequence};
+use super::{frame_extras, in_domain, sky_or_night, Sequence, SequenceMesh};
 use crate::error::{Error, Parameter, ParameterError};
 use crate::export::glb::animated::{self, AnimatedContent, MorphEncoding, SunKeyframes};
 use crate::export::glb::{self, sun::rotation_toward, SunLightContent};
 use crate::export::stage::{self, Transaction};
 use crate::geometry::dome::DomeMesh;
 use crate::pipeline::dome::{self as generate, DomeSettings, SunLightNode};
-use crate::sky::night::NightSky;
-use crate::sky::{sun_from_degrees, Model, SkyModel};
+use crate::sky::{Model, SkyModel};
 use crate::solar;
 use rayon::prelude::*;
 use std::path::PathBuf;
@@ -99,23 +98,6 @@ pub fn check_rate(rate_s_per_hour: f64) -> Result<(), ParameterError> {
     Ok(())
 }
 
-/// The sky of a keyframe: the model's, a night-sky dome when `night` fills the frames
-/// beyond the model, or None when the frame is left out.
-fn keyframe_sky(
-    model: &Model,
-    sun: &solar::SolarPosition,
-    night: bool,
-) -> Result<Option<Box<dyn SkyModel>>, ParameterError> {
-    Ok(match frame_sky(model, sun)? {
-        Some(sky) => Some(sky),
-        None if night => Some(Box::new(NightSky::new(
-            sun_from_degrees(sun.zenith_deg.clamp(0.0, 180.0), sun.azimuth_deg),
-            model.conditions().turbidity,
-        ))),
-        None => None,
-    })
-}
-
 /// The frames an animation of `sequence` holds, checked against the bound: the frames
 /// the model can make (every frame with `night`). Refused when none is left or more
 /// than [`MAX_KEYFRAMES`] are, naming the `--step` that would fit.
@@ -177,6 +159,8 @@ fn gaps(frames: &[usize]) -> Vec<(usize, usize)> {
 
 /// One baked keyframe.
 struct Keyframe {
+    /// The first keyframe keeps its sky (for the file's extras and the light).
+    sky: Option<Box<dyn SkyModel>>,
     colours: Vec<[f32; 3]>,
     light: Option<SunLightNode>,
     direction: [f64; 3],
@@ -200,15 +184,29 @@ fn held_colours(keys: &[Keyframe]) -> Vec<[f32; 3]> {
         .collect()
 }
 
-/// Writes `sequence` as one animated dome (see the module docs), read back and verified.
+/// Writes `sequence` as one animated dome (see the module docs), read back and verified:
+/// on `chosen`'s mesh when given (`--max-error`, the frames' own mesh: its extras record
+/// the choice and each keyframe's achieved ΔE00), else on `settings.dome`.
 pub fn write_animation(
     sequence: &Sequence,
     model: &Model,
     settings: &DomeSettings,
     options: &AnimateOptions,
+    chosen: Option<&SequenceMesh>,
 ) -> Result<AnimationSummary, Error> {
     let started = Instant::now();
     settings.check()?;
+    let chosen_settings;
+    let settings = match chosen {
+        Some(c) => {
+            chosen_settings = DomeSettings {
+                dome: *c.mesh().spec(),
+                ..*settings
+            };
+            &chosen_settings
+        }
+        None => settings,
+    };
     check_rate(options.rate_s_per_hour)?;
     if settings.texture.is_some() {
         return Err(ParameterError::new(
@@ -221,7 +219,14 @@ pub fn write_animation(
     }
     let target = stage::plan(&[options.path.as_path()])?.remove(0);
     let frames = keyframe_frames(sequence, model, options.night)?;
-    let mesh = DomeMesh::new(settings.dome);
+    let built;
+    let mesh = match chosen {
+        Some(c) => c.mesh(),
+        None => {
+            built = DomeMesh::new(settings.dome);
+            &built
+        }
+    };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
         .build()
@@ -232,19 +237,23 @@ pub fn write_animation(
         .collect();
     let keys: Vec<Keyframe> = pool.install(|| {
         suns.par_iter()
-            .map(|sun| -> Result<Keyframe, Error> {
-                let sky = keyframe_sky(model, sun, options.night)?
+            .enumerate()
+            .map(|(k, sun)| -> Result<Keyframe, Error> {
+                let sky = sky_or_night(model, sun, options.night)?
                     .expect("keyframe_frames keeps only frames with a sky");
-                let baked = generate::bake(sky.as_ref(), &mesh, settings)?;
+                let baked = generate::bake(sky.as_ref(), mesh, settings)?;
                 let light = match options.sun_light {
                     true => SunLightNode::of(sky.as_ref())?,
                     false => None,
                 };
+                let direction = sky.sun().direction();
+                let sky_name = sky.name();
                 Ok(Keyframe {
+                    sky: (k == 0).then_some(sky),
                     colours: baked.colours.expect("no texture, so vertex colours"),
                     light,
-                    direction: sky.sun().direction(),
-                    sky_name: sky.name(),
+                    direction,
+                    sky_name,
                 })
             })
             .collect::<Result<Vec<_>, Error>>()
@@ -256,8 +265,15 @@ pub fn write_animation(
         .map(|&i| options.rate_s_per_hour * seconds_between(sequence, frames[0], i) / 3600.0)
         .collect();
     let times_s: Vec<f32> = times.iter().map(|&t| t as f32).collect();
-    let first_sky = keyframe_sky(model, &suns[0], options.night)?.expect("a keyframe");
-    let mut extras = frame_extras(sequence, first, &suns[0], first_sky.as_ref(), settings);
+    let first_sky = keys[0]
+        .sky
+        .as_deref()
+        .expect("the first keyframe keeps its sky");
+    let first_direction = first_sky.sun().direction();
+    let mut extras = frame_extras(sequence, first, &suns[0], first_sky, settings);
+    if let Some(c) = chosen {
+        c.add_frame_extras(&mut extras, frames[0]);
+    }
     let keyframe_list: Vec<serde_json::Value> = frames
         .iter()
         .zip(&times)
@@ -265,7 +281,7 @@ pub fn write_animation(
         .zip(&keys)
         .map(|(((&i, t), sun), key)| {
             let f = &sequence.frames()[i];
-            serde_json::json!({
+            let mut entry = serde_json::json!({
                 "frame": i,
                 "time_s": t,
                 "time_utc": f.utc.to_iso8601(),
@@ -273,13 +289,15 @@ pub fn write_animation(
                 "sun_zenith_deg": sun.zenith_deg,
                 "sun_azimuth_deg": sun.azimuth_deg,
                 "sky": key.sky_name,
-            })
+            });
+            if let Some(c) = chosen {
+                c.add_achieved(&mut entry, i);
+            }
+            entry
         })
         .collect();
     let gaps = gaps(&frames);
-    extras.insert(
-        "animation".into(),
-        serde_json::json!({
+    let mut animation = serde_json::json!({
             "name": animated::ANIMATION_NAME,
             "rate_s_per_hour": options.rate_s_per_hour,
             "start_time_utc": first.utc.to_iso8601(),
@@ -291,8 +309,11 @@ pub fn write_animation(
             "night_filled": options.night,
             "gaps": gaps.iter().map(|(a, b)| serde_json::json!([a, b])).collect::<Vec<_>>(),
             "keyframes": keyframe_list,
-        }),
-    );
+    });
+    if let Some(c) = chosen {
+        animation["max_error"] = c.block().into();
+    }
+    extras.insert("animation".into(), animation);
 
     let (light_extras, light) = if options.sun_light {
         let first_light = keys[0].light.as_ref();
@@ -337,15 +358,13 @@ pub fn write_animation(
     let keyframes: Vec<Vec<[f32; 3]>> = keys.into_iter().map(|k| k.colours).collect();
 
     let sun_light = light_extras.as_ref().map(|e| SunLightContent {
-        direction: light
-            .as_ref()
-            .map_or(first_sky.sun().direction(), |l| l.direction),
+        direction: light.as_ref().map_or(first_direction, |l| l.direction),
         colour: light.as_ref().map_or([1.0; 3], |l| l.colour),
         illuminance_lux: light.as_ref().map_or(0.0, |l| l.illuminance_lux as f32),
         extras: e,
     });
     let base = glb::DomeContent {
-        mesh: &mesh,
+        mesh,
         colours: Some(&keyframes[0]),
         colour_encoding: settings.colour_encoding,
         texture: None,

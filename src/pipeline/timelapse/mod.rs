@@ -46,9 +46,14 @@ use std::time::{Duration, Instant};
 
 pub mod animate;
 mod folder;
+mod max_error;
 mod sequence;
 
 pub use folder::*;
+pub use max_error::{
+    choose_sequence_mesh, ChosenMesh, FrameAchieved, SequenceMesh, ADDED_PER_PASS, DENSE_SHARE,
+    NEIGHBOUR_DEG, SPREAD_DEG,
+};
 pub use sequence::*;
 
 /// How to run a sequence.
@@ -113,6 +118,8 @@ pub struct Summary {
     pub elapsed: Duration,
     /// Where the manifest went.
     pub manifest: PathBuf,
+    /// With `--max-error`, the mesh chosen for every frame.
+    pub max_error: Option<ChosenMesh>,
 }
 
 impl Summary {
@@ -192,27 +199,158 @@ pub fn run(
     settings: &DomeSettings,
     options: &RunOptions,
 ) -> Result<Summary, Error> {
-    let started = Instant::now();
-    settings.check()?;
-    if !options.out_dir.is_dir() {
-        return Err(Error::OutputPath {
-            path: options.out_dir.clone(),
-            why: "is not an existing folder".into(),
-        });
-    }
-    let manifest_path = options.out_dir.join("manifest.json");
-    let manifest_target = stage::check_output_path(&manifest_path)?;
-    // One run per folder; stale temporary files of killed runs are swept here.
-    let _lock = FolderLock::acquire(&options.out_dir, Mode::Exclusive)?;
-    let new_identity = identity(&manifest_json(sequence, model, settings, &[], &[]));
-    let recorded = check_folder(sequence, &new_identity, options)?;
+    run_with(sequence, model, settings, options, None)
+}
 
-    let mesh = DomeMesh::new(settings.dome);
+/// [`run`] with `--max-error`: every frame on the one mesh [`choose_mesh`] picks for
+/// the whole sequence (so every shard and a resumed run pick the same);
+/// `settings.dome`'s segments and rings are replaced by the chosen mesh's, and each
+/// frame's extras and the manifest record what that frame achieves on it.
+pub fn run_max_error(
+    sequence: &Sequence,
+    model: &Model,
+    settings: &DomeSettings,
+    options: &RunOptions,
+    bound: crate::pipeline::max_error::MaxError,
+) -> Result<Summary, Error> {
+    check_out_dir(options)?;
+    let chosen = choose_mesh(
+        sequence,
+        model,
+        settings,
+        options.night,
+        bound,
+        options.threads,
+    )?;
+    run_with(sequence, model, settings, options, Some(&chosen))
+}
+
+/// [`run`] on a mesh [`choose_mesh`] chose for this sequence (`--max-error`, when the
+/// same mesh also serves an animated file).
+pub fn run_on_mesh(
+    sequence: &Sequence,
+    model: &Model,
+    settings: &DomeSettings,
+    options: &RunOptions,
+    chosen: &SequenceMesh,
+) -> Result<Summary, Error> {
+    run_with(sequence, model, settings, options, Some(chosen))
+}
+
+/// The one `--max-error` mesh for every frame of `sequence` that has a dome (every
+/// frame with `night`), searched on `threads` rayon threads (0 = all cores).
+pub fn choose_mesh(
+    sequence: &Sequence,
+    model: &Model,
+    settings: &DomeSettings,
+    night: bool,
+    bound: crate::pipeline::max_error::MaxError,
+    threads: usize,
+) -> Result<SequenceMesh, Error> {
+    settings.check()?;
     let suns: Vec<solar::SolarPosition> = sequence
         .frames()
         .iter()
         .map(|f| sequence.sun_at(f))
         .collect();
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::ThreadPool(e.to_string()))?
+        .install(|| choose_sequence_mesh(model, settings, &suns, night, bound))
+}
+
+/// The sky of a frame: the model's, the natural night sky of `--night` for a frame
+/// beyond the model when `night`, or None when the frame has no dome.
+pub fn sky_or_night(
+    model: &Model,
+    sun: &solar::SolarPosition,
+    night: bool,
+) -> Result<Option<Box<dyn SkyModel>>, ParameterError> {
+    Ok(match frame_sky(model, sun)? {
+        Some(sky) => Some(sky),
+        None if night => Some(Box::new(night_sky(model, sun))),
+        None => None,
+    })
+}
+
+/// The natural night sky of a frame beyond the model's domain (as `--night` writes it).
+pub(crate) fn night_sky(model: &Model, sun: &solar::SolarPosition) -> crate::sky::night::NightSky {
+    crate::sky::night::NightSky::new(
+        sun_from_degrees(sun.zenith_deg.clamp(0.0, 180.0), sun.azimuth_deg),
+        model.conditions().turbidity,
+    )
+}
+
+fn check_out_dir(options: &RunOptions) -> Result<(), Error> {
+    match options.out_dir.is_dir() {
+        true => Ok(()),
+        false => Err(Error::OutputPath {
+            path: options.out_dir.clone(),
+            why: "is not an existing folder".into(),
+        }),
+    }
+}
+
+fn run_with(
+    sequence: &Sequence,
+    model: &Model,
+    settings: &DomeSettings,
+    options: &RunOptions,
+    chosen: Option<&SequenceMesh>,
+) -> Result<Summary, Error> {
+    let started = Instant::now();
+    settings.check()?;
+    check_out_dir(options)?;
+    let manifest_path = options.out_dir.join("manifest.json");
+    let manifest_target = stage::check_output_path(&manifest_path)?;
+    // One run per folder; stale temporary files of killed runs are swept here.
+    let _lock = FolderLock::acquire(&options.out_dir, Mode::Exclusive)?;
+    let suns: Vec<solar::SolarPosition> = sequence
+        .frames()
+        .iter()
+        .map(|f| sequence.sun_at(f))
+        .collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()
+        .map_err(|e| Error::ThreadPool(e.to_string()))?;
+    let chosen_settings;
+    let settings = match &chosen {
+        Some(c) => {
+            chosen_settings = DomeSettings {
+                dome: *c.mesh().spec(),
+                ..*settings
+            };
+            &chosen_settings
+        }
+        None => settings,
+    };
+    let manifest_of = |suns: &[solar::SolarPosition], statuses: &[FrameStatus]| {
+        let mut m = manifest_json(sequence, model, settings, suns, statuses);
+        if let Some(c) = &chosen {
+            c.annotate_manifest(&mut m);
+        }
+        m
+    };
+    let extras_of = |frame: &FrameTime, sun: &solar::SolarPosition, sky: &dyn SkyModel| {
+        let mut m = frame_extras(sequence, frame, sun, sky, settings);
+        if let Some(c) = &chosen {
+            c.add_frame_extras(&mut m, frame.index);
+        }
+        m
+    };
+    let new_identity = identity(&manifest_of(&[], &[]));
+    let recorded = check_folder(sequence, &new_identity, options)?;
+
+    let built;
+    let mesh = match &chosen {
+        Some(c) => c.mesh(),
+        None => {
+            built = DomeMesh::new(settings.dome);
+            &built
+        }
+    };
     let bar = if options.progress && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         let owned = sequence
             .frames()
@@ -236,12 +374,8 @@ pub fn run(
         let sun = &suns[frame.index];
         let name = sequence.file_name(frame);
         let path = options.out_dir.join(&name);
-        let sky: Box<dyn SkyModel> = match frame_sky(model, sun)? {
+        let sky: Box<dyn SkyModel> = match sky_or_night(model, sun, options.night)? {
             Some(sky) => sky,
-            None if options.night => Box::new(crate::sky::night::NightSky::new(
-                sun_from_degrees(sun.zenith_deg.clamp(0.0, 180.0), sun.azimuth_deg),
-                model.conditions().turbidity,
-            )),
             None if model.kind().domain().sun_zenith.max > std::f64::consts::FRAC_PI_2 => {
                 return Ok((FrameStatus::Night, None))
             }
@@ -250,7 +384,7 @@ pub fn run(
         if !options.shard.owns(frame.index) {
             return Ok((FrameStatus::Missing, None)); // settled by the scan below
         }
-        let mut extras = frame_extras(sequence, frame, sun, sky.as_ref(), settings);
+        let mut extras = extras_of(frame, sun, sky.as_ref());
         if options.resume {
             let old = recorded.get(&name).map(String::as_str);
             if let Some(h) = is_valid_frame(&path, &extras, mesh.vertex_count(), old) {
@@ -267,7 +401,7 @@ pub fn run(
             (Some(s), true) => Some(DiscOverlay::new(s)),
             _ => None,
         };
-        let baked = generate::bake_with_disc(sky.as_ref(), &mesh, settings, overlay.as_ref())?;
+        let baked = generate::bake_with_disc(sky.as_ref(), mesh, settings, overlay.as_ref())?;
         if let Some(hdr) = generate::hdr_extras(&baked) {
             extras.insert("hdr".into(), hdr);
         }
@@ -285,7 +419,7 @@ pub fn run(
         // The BIN chunk does not depend on the extras: build it once, hash it, record
         // the hash in the extras, then pack the file.
         let mut encoded = {
-            let mut content = generate::content(&mesh, &baked, settings, &extras);
+            let mut content = generate::content(mesh, &baked, settings, &extras);
             content.sun_light = light.as_ref().map(|l| l.content());
             content.sun_disc = disc_node.as_ref().map(|d| d.content());
             glb::encode_parts(&content).map_err(Error::Encode)?
@@ -293,7 +427,7 @@ pub fn run(
         extras.insert(BIN_HASH_KEY.into(), sha256_hex(encoded.bin()).into());
         encoded.set_mesh_extras(&extras).map_err(Error::Encode)?;
         let bytes = encoded.to_glb().map_err(Error::Encode)?;
-        let mut content = generate::content(&mesh, &baked, settings, &extras);
+        let mut content = generate::content(mesh, &baked, settings, &extras);
         content.sun_light = light.as_ref().map(|l| l.content());
         content.sun_disc = disc_node.as_ref().map(|d| d.content());
         // The same checks as every output: devices, FIFOs, symlinks, names.
@@ -304,10 +438,6 @@ pub fn run(
         bar.inc(1);
         Ok((FrameStatus::Written, Some(sha256_hex(&bytes))))
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads)
-        .build()
-        .map_err(|e| Error::ThreadPool(e.to_string()))?;
     let rendered: Vec<Rendered> = pool.install(|| {
         sequence
             .frames()
@@ -333,12 +463,9 @@ pub fn run(
                 let sun = &suns[frame.index];
                 let sky: Box<dyn SkyModel> = match frame_sky(model, sun)? {
                     Some(sky) => sky,
-                    None => Box::new(crate::sky::night::NightSky::new(
-                        sun_from_degrees(sun.zenith_deg.clamp(0.0, 180.0), sun.azimuth_deg),
-                        model.conditions().turbidity,
-                    )),
+                    None => Box::new(night_sky(model, sun)),
                 };
-                let extras = frame_extras(sequence, frame, sun, sky.as_ref(), settings);
+                let extras = extras_of(frame, sun, sky.as_ref());
                 let old = recorded.get(&name).map(String::as_str);
                 if let Some(h) = is_valid_frame(&path, &extras, mesh.vertex_count(), old) {
                     *status = FrameStatus::Present;
@@ -372,7 +499,7 @@ pub fn run(
         }
     }
 
-    let mut manifest = manifest_json(sequence, model, settings, &suns, &statuses);
+    let mut manifest = manifest_of(&suns, &statuses);
     if let Some(list) = manifest["frames"].as_array_mut() {
         for (entry, hash) in list.iter_mut().zip(&hashes) {
             entry["sha256"] = hash.clone().into();
@@ -394,5 +521,6 @@ pub fn run(
         statuses,
         elapsed: started.elapsed(),
         manifest: manifest_path,
+        max_error: chosen.map(SequenceMesh::chosen),
     })
 }
