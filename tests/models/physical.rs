@@ -509,3 +509,7 @@ proptest! {
         }
     }
 }
+
+/// The single-scattering radiances against the numpy reference implementation.
+#[path = "physical_reference.rs"]
+mod reference;
