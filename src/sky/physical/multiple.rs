@@ -20,9 +20,11 @@
 //!
 //! Directions (where Hillaire uses 64 uniform samples of the sphere): a product grid of
 //! `directions` rays, `μ = x|x|` on midpoints `x` of [−1, 1] (denser at the horizon,
-//! where at twilight the lit air is seen) times the relative azimuth on midpoints of
-//! [0, π] — the integrand is symmetric about the sun's vertical plane, so each ray
-//! stands for its mirror image too. Table: `μ_s = 2u − 1`, `r = r_bottom + v (r_top −
+//! where at twilight the lit air is seen) times the relative azimuth `φ = π y²` on
+//! midpoints `y` of [0, 1] (denser toward the sun's azimuth, where at twilight the lit
+//! air lies; measured: doubling the directions then changes the default dome at −12° by
+//! far less, see `examples/physical_frontier.rs knobs`) — the integrand is symmetric
+//! about the sun's vertical plane, so each ray stands for its mirror image too. Table: `μ_s = 2u − 1`, `r = r_bottom + v (r_top −
 //! r_bottom)` on the grid `i / (n − 1)` (Hillaire's mapping), bilinear lookup.
 
 use super::atmosphere::{
@@ -94,10 +96,12 @@ fn second_order(
         };
         let steps = if length > 0.0 { size.steps } else { 0 };
         for j in 0..n_phi {
-            // φ from the sun's vertical plane on midpoints of [0, π]; the other half
-            // mirrors it (weight 2).
-            let phi = PI * (j as f64 + 0.5) / n_phi as f64;
-            let weight = w_mu * 2.0 * PI / n_phi as f64 * p_u;
+            // φ = π y² from the sun's vertical plane, y on midpoints of [0, 1] (dφ =
+            // 2π y dy: denser toward the sun, where the lit air lies at twilight); the
+            // other half mirrors it (weight 2).
+            let y = (j as f64 + 0.5) / n_phi as f64;
+            let phi = PI * y * y;
+            let weight = w_mu * 2.0 * (2.0 * PI * y / n_phi as f64) * p_u;
             let nu = sin_v * phi.cos() * sin_s + mu * mu_s;
             tau[..n].fill(0.0);
             let mut lp = [0.0; MAX_BINS];
@@ -157,9 +161,14 @@ fn u_of(mu_s: f64) -> f64 {
     ((x.copysign(m) + 1.0) * 0.5).clamp(0.0, 1.0)
 }
 
-/// The direction grid for `directions` rays: `(n_μ, n_φ)` with `n_μ ≈ 2 n_φ`.
+/// The direction grid for `directions` rays: `(n_μ, n_φ)` with `n_μ ≈ 8 n_φ`. At
+/// twilight the lit air is seen from a point in the shadow within a degree or two of
+/// the horizontal, so the integral needs many `μ` and few `φ` (measured with
+/// `tests/reference/physical_multiple.py`: at −12° and 10–30 km, 64 `μ` with 4 `φ`
+/// are within 1 % of 192 × 48 where 10 × 6 were 80 % off; `φ` counts of 12 and 48 agree
+/// to 1e-4).
 fn direction_grid(directions: usize) -> (usize, usize) {
-    let n_phi = ((directions as f64 / 2.0).sqrt().round() as usize).max(2);
+    let n_phi = ((directions as f64 / 8.0).sqrt().round() as usize).max(2);
     ((directions / n_phi).max(2), n_phi)
 }
 
