@@ -238,9 +238,15 @@ do_run() {
   t0=$(now)
   # (a) HOSEK_WILKIE: sun elevations 60, 20, 5 deg x T 3, 6 (azimuth 135, albedo 0.3), relative
   # luminance over the upper hemisphere within 5 %: asserted. (b) MULTIPLE_SCATTERING against
-  # --model physical at elevations 60, 20, 5, 0, -4 (domegen T 3, 300 DU, altitude 0; Blender air,
-  # aerosol, ozone density 1, altitude 0): the issue's bar (10 %, max Δxy 0.01) is NOT met (see
-  # clients/README.md), so these print their figures as information and assert nothing.
+  # --model physical (300 DU, altitude 0, ground albedo 0.3 = Blender's fixed one) at elevations
+  # 60, 20, 5, 0, -4, T 3 and T 1.18 (Blender's densities matched to domegen's optical depths at
+  # 560 nm: --match T,300; T 1.18 is Blender's default aerosol density 1). Asserted: Blender's
+  # render equals tests/reference/blender_sky_model.py (our reading of its source) within 0.2 %.
+  # Information only: domegen vs Blender. The issue's bar (10 %, max Δxy 0.01) is met in none of
+  # the 10 cases, by design: Blender's multiple scattering is a fit that ignores the densities
+  # (up to 37 % at T 3), its 64-step marching and tables (up to 73 % at 0 deg), Henyey-Greenstein
+  # vs Cornette-Shanks (11-25 %), its 4-wavelength colour (Δxy 0.007-0.02); see clients/README.md
+  # and tests/reference/blender_decomposition.py.
   mkdir -p "$OUT/sky"
   local sky_fail=0 sky_n=0 sky_info=0 el T th sky_rc
   "$bpy_python" -c 'import bpy' >/dev/null 2>&1; sky_rc=$?
@@ -259,22 +265,27 @@ do_run() {
         sky_n=$((sky_n + 1))
       done
     done
-    for el in 60 20 5 0 -4; do
-      th=$(awk -v e="$el" 'BEGIN{print 90 - e}')
-      if ! "$D" --model physical --sun "$th,135" --turbidity 3 --ozone 300 --altitude 0 --env "$OUT/sky/phys_el$el.exr" --env-width 256 "$OUT/sky/phys_el$el.glb" >"$OUT/sky/phys_el$el.log" 2>&1; then
-        echo "FAIL generate phys_el$el"; sky_fail=1; continue
-      fi
-      "$bpy_python" "$CLIENTS/blender_sky.py" "$OUT/sky/phys_el$el.exr" --sky-type MULTIPLE_SCATTERING --sun-elevation-deg "$el" --sun-azimuth-deg 135 \
-        --altitude 0 --air-density 1 --aerosol-density 1 --ozone-density 1 --tolerance 0.10 --chroma-tolerance 0.01 --info --keep "$OUT/sky/blender" >"$OUT/sky/phys_el$el.txt" 2>&1 || sky_fail=1
-      grep -E '^(MULTIPLE|INFO|FAIL)' "$OUT/sky/phys_el$el.txt" | sed 's/; per channel.*//'
-      grep -q '^INFO' "$OUT/sky/phys_el$el.txt" && sky_info=$((sky_info + 1))
+    local sky_rep=0
+    for T in 3 1.18; do
+      for el in 60 20 5 0 -4; do
+        th=$(awk -v e="$el" 'BEGIN{print 90 - e}')
+        local n="phys_T${T}_el$el"
+        if ! "$D" --model physical --sun "$th,135" --turbidity "$T" --ozone 300 --altitude 0 --ground-albedo 0.3 --env "$OUT/sky/$n.exr" --env-width 256 "$OUT/sky/$n.glb" >"$OUT/sky/$n.log" 2>&1; then
+          echo "FAIL generate $n"; sky_fail=1; continue
+        fi
+        "$bpy_python" "$CLIENTS/blender_sky.py" "$OUT/sky/$n.exr" --sky-type MULTIPLE_SCATTERING --sun-elevation-deg "$el" --sun-azimuth-deg 135 \
+          --altitude 0 --match "$T,300" --replica --replica-tolerance 0.002 --tolerance 0.10 --chroma-tolerance 0.01 --info --keep "$OUT/sky/blender" >"$OUT/sky/$n.txt" 2>&1 || sky_fail=1
+        grep -E '^(MULTIPLE|INFO|FAIL|PASS)' "$OUT/sky/$n.txt" | sed 's/; per channel.*//'
+        grep -q '^INFO' "$OUT/sky/$n.txt" && sky_info=$((sky_info + 1))
+        grep -q "^PASS: Blender's render vs" "$OUT/sky/$n.txt" && sky_rep=$((sky_rep + 1))
+      done
     done
   fi
   if [ $sky_rc != 0 ]; then
     if [ $REQUIRE_BLENDER = 1 ]; then record blender_sky "FAIL (SKIPPED: bpy not available, required here)" "$(secs "$t0")"
     else record blender_sky "SKIPPED (bpy not available; set up with: bash .ci/clients.sh install)" "$(secs "$t0")"; fi
   else
-    record blender_sky "$([ $sky_fail = 0 ] && echo PASS || echo FAIL) (HOSEK_WILKIE $sky_n cases within 5 %; MULTIPLE_SCATTERING $sky_info cases measured, information only: the 10 %/0.01 bar is not met)" "$(secs "$t0")"
+    record blender_sky "$([ $sky_fail = 0 ] && echo PASS || echo FAIL) (HOSEK_WILKIE $sky_n cases within 5 %; MULTIPLE_SCATTERING: $sky_rep/10 renders equal to the numpy re-implementation within 0.2 %, $sky_info cases vs domegen measured, information only: the 10 %/0.01 bar is not met by design, see clients/README.md)" "$(secs "$t0")"
   fi
 
   banner "OpenSceneGraph (osgconv, osgviewer under Xvfb)"

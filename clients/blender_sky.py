@@ -29,7 +29,19 @@ What it does:
     both images, max and mean Euclidean Δxy over the upper hemisphere, and the mean xy of
     each; exits 1 if the max exceeds ``--chroma-tolerance`` (when given);
   * ``--info``: prints the same figures with the verdict ``INFO`` and exits 0 (used where the
-    bar is known not to hold, so nothing is asserted silently).
+    bar is known not to hold, so nothing is asserted silently);
+  * ``--match T,DU`` (scattering types): Blender's air, aerosol and ozone densities that give
+    domegen's vertical optical depths at 560 nm for turbidity T and DU of ozone
+    (``matched_densities`` in tests/reference/blender_sky_model.py: air 0.936, aerosol
+    10.82 at T 3 and 1.00 at T 1.18, ozone 0.847 at 300 DU);
+  * ``--replica`` (MULTIPLE_SCATTERING): also evaluates tests/reference/blender_sky_model.py,
+    a numpy re-implementation of what Blender 5.0.1 computes (its tables, 64-step marching,
+    fitted multiple scattering; read from its source), at the same pixels, and asserts that
+    Cycles' render equals it: max |Y_render / Y_replica - 1| over the upper hemisphere (absolute
+    luminance, Blender's linear Rec. 709 through the IEC 61966-2-1 matrix) within
+    ``--replica-tolerance`` (measured <= 5e-4), whatever ``--info`` says. This pins what is
+    compared: every difference from domegen is then explained by the documented design
+    choices (tests/reference/blender_decomposition.py, clients/README.md).
 
 Orientation (verified empirically with emissive markers and the sun disc, Blender 5.0.1):
   * domegen's map (CONVENTIONS.md §7): row 0 the zenith, the middle row the horizon; the
@@ -58,6 +70,7 @@ import sys
 import tempfile
 
 SKIP_EXIT = 77
+REFERENCE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "reference")
 LUMA = (0.2126, 0.7152, 0.0722)
 
 
@@ -75,6 +88,10 @@ def parse_args(argv):
     ap.add_argument("--air-density", type=float, default=1.0)
     ap.add_argument("--aerosol-density", type=float, default=1.0)
     ap.add_argument("--ozone-density", type=float, default=1.0)
+    ap.add_argument("--match", help="T,DU: densities matched to domegen's optical depths at 560 nm")
+    ap.add_argument("--replica", action="store_true",
+                    help="assert the render equals tests/reference/blender_sky_model.py")
+    ap.add_argument("--replica-tolerance", type=float, default=0.002)
     ap.add_argument("--samples", type=int, default=1,
                     help="Cycles samples; 1 traces each pixel's centre ray (see the module doc)")
     ap.add_argument("--tolerance", type=float, default=0.05, help="max relative difference")
@@ -190,6 +207,14 @@ def main(argv):
         return SKIP_EXIT
     import bpy
 
+    sys.path.insert(0, REFERENCE)
+    if args.match:
+        import blender_sky_model
+        t, du = (float(v) for v in args.match.split(","))
+        args.air_density, args.aerosol_density, args.ozone_density = (
+            float(v) for v in blender_sky_model.matched_densities(t, du))
+        print(f"matched to T {t:g}, {du:g} DU: air density {args.air_density:.4f}, aerosol density "
+              f"{args.aerosol_density:.4f}, ozone density {args.ozone_density:.4f}")
     domegen = load_rgb(bpy, np, os.path.abspath(args.map))
     height, width = domegen.shape[:2]
     if width != 2 * height:
@@ -207,7 +232,11 @@ def main(argv):
     phi = (360.0 * ((where[1] + 0.5) / width - 0.25)) % 360.0
     channels = [relative_difference(np, blender[..., k], domegen[..., k]) for k in range(3)]
     label = (f"{args.sky_type} elevation {args.sun_elevation_deg:g} deg azimuth "
-             f"{args.sun_azimuth_deg:g} deg T {args.turbidity:g} albedo {args.ground_albedo:g}")
+             f"{args.sun_azimuth_deg:g} deg " + (
+                 f"T {args.turbidity:g} albedo {args.ground_albedo:g}"
+                 if args.sky_type in ("HOSEK_WILKIE", "PREETHAM") else
+                 f"air {args.air_density:.4g} aerosol {args.aerosol_density:.4g} ozone "
+                 f"{args.ozone_density:.4g} altitude {args.altitude:g} m"))
     print(f"{label}: luminance / zenith, upper hemisphere {width}x{height // 2}: "
           f"max rel diff {rel.max():.4f} at theta {theta:.1f} phi {phi:.1f}, mean {rel.mean():.4f}; "
           "per channel max/mean " + ", ".join(f"{c} {x.max():.4f}/{x.mean():.4f}"
@@ -217,12 +246,29 @@ def main(argv):
     print(f"{label}: chromaticity (CIE 1931 xy of linear Rec. 709), upper hemisphere: max Δxy {dxy.max():.4f} at "
           f"theta {180.0 * (wxy[0] + 0.5) / height:.1f} phi {(360.0 * ((wxy[1] + 0.5) / width - 0.25)) % 360.0:.1f}, "
           f"mean {dxy.mean():.4f}; mean xy Blender {mean_xy(np, blender)} domegen {mean_xy(np, domegen)}")
+    replica_ok = True
+    if args.replica and args.sky_type == "MULTIPLE_SCATTERING":
+        import blender_sky_model
+        sky = blender_sky_model.BlenderSky(math.radians(args.sun_elevation_deg), args.altitude,
+                                           args.air_density, args.aerosol_density, args.ozone_density)
+        upper = height // 2
+        rep = sky.equirect(width, args.sun_azimuth_deg)[:upper]
+        y_ren = (blender @ luma)[:upper]
+        rrel = np.abs(y_ren / np.maximum(rep[..., 1], 1e-30) - 1.0)
+        rep_xy = rep[..., :2] / np.maximum(rep.sum(axis=-1), 1e-30)[..., None]
+        rxy = np.linalg.norm(xy(np, blender[:upper]) - rep_xy, axis=-1)
+        replica_ok = rrel.max() <= args.replica_tolerance
+        print(f"{'PASS' if replica_ok else 'FAIL'}: Blender's render vs its numpy re-implementation "
+              f"(tests/reference/blender_sky_model.py): max |ΔY|/Y {rrel.max():.2e} "
+              f"{'<=' if replica_ok else '>'} {args.replica_tolerance}, max Δxy {rxy.max():.1e}")
     ok = rel.max() <= args.tolerance
     okc = args.chroma_tolerance is None or dxy.max() <= args.chroma_tolerance
     verdict = "INFO" if args.info else ("PASS" if ok and okc else "FAIL")
     print(f"{verdict}: max rel {rel.max():.4f} {'<=' if ok else '>'} tolerance {args.tolerance}"
           + ("" if args.chroma_tolerance is None else f"; max Δxy {dxy.max():.4f} {'<=' if okc else '>'} {args.chroma_tolerance}")
           + (" (information only: not asserted)" if args.info else ""))
+    if not replica_ok:
+        return 1
     return 0 if args.info or (ok and okc) else 1
 
 
