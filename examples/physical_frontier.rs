@@ -4,7 +4,8 @@
 //!
 //! `cargo run --release --example physical_frontier -- convergence default` instead
 //! prints, per sun zenith angle, the dome luminance change (`Σ|ΔY| / ΣY` and the largest
-//! relative change) when every table size and sample count of a preset is doubled.
+//! relative change) when every table size and sample count of a preset is doubled;
+//! `-- knobs default` doubles one knob at a time at the suns where that is hardest.
 //!
 //! For each knob setting: the build time of the sun-independent tables (ms), the per-sky
 //! time (the sky-view table, ms), the per-direction time of the f32 row path (ns), and
@@ -153,8 +154,82 @@ fn convergence(quality: Quality) {
     }
 }
 
+/// One knob at a time doubled, at the suns where `quality` converges worst: which knob
+/// the remaining change comes from.
+fn knob_convergence(quality: Quality) {
+    let base = PhysicalSettings::with_quality(quality);
+    let k = base.knobs;
+    let d = k.doubled();
+    let mut variants: Vec<(&str, Knobs)> = vec![
+        ("all", d),
+        ("bins", Knobs { bins: d.bins, ..k }),
+        (
+            "transmittance",
+            Knobs {
+                transmittance_mu: d.transmittance_mu,
+                transmittance_r: d.transmittance_r,
+                transmittance_steps: d.transmittance_steps,
+                ..k
+            },
+        ),
+    ];
+    let mut m = k;
+    m.multiple.mu_s = d.multiple.mu_s;
+    variants.push(("ms μs", m));
+    let mut m = k;
+    m.multiple.r = d.multiple.r;
+    variants.push(("ms r", m));
+    let mut m = k;
+    m.multiple.directions = d.multiple.directions;
+    variants.push(("ms directions", m));
+    let mut m = k;
+    m.multiple.steps = d.multiple.steps;
+    variants.push(("ms steps", m));
+    let mut m = k;
+    m.sky_view.azimuth = d.sky_view.azimuth;
+    variants.push(("sky-view azimuth", m));
+    let mut m = k;
+    m.sky_view.up = d.sky_view.up;
+    m.sky_view.down = d.sky_view.down;
+    variants.push(("sky-view rows", m));
+    let mut m = k;
+    m.sky_view.steps = d.sky_view.steps;
+    variants.push(("sky-view steps", m));
+    let a = Arc::new(PhysicalAtmosphere::new(&base).unwrap());
+    let suns = [30.0, 90.0, 96.0, 99.0, 102.0, 105.0];
+    let ya: Vec<_> = suns
+        .iter()
+        .map(|&z| {
+            dome_xyz(&PhysicalSky::new(a.clone(), SkyAngles::from_degrees(z, 180.0)).unwrap())
+        })
+        .collect();
+    print!("{:<18}", "doubled knob");
+    for z in suns {
+        print!(" θs {z:>5}");
+    }
+    println!("   (Σ|ΔY|/ΣY %)");
+    for (name, knobs) in variants {
+        let b = Arc::new(PhysicalAtmosphere::new(&PhysicalSettings { knobs, ..base }).unwrap());
+        print!("{name:<18}");
+        for (i, &z) in suns.iter().enumerate() {
+            let yb =
+                dome_xyz(&PhysicalSky::new(b.clone(), SkyAngles::from_degrees(z, 180.0)).unwrap());
+            print!(" {:>9.3}", 100.0 * errors(&ya[i], &yb).0);
+        }
+        println!();
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.first().map(String::as_str) == Some("knobs") {
+        let q = args
+            .get(1)
+            .map_or(Ok(Quality::Default), |s| s.parse())
+            .expect("draft, default or reference");
+        knob_convergence(q);
+        return;
+    }
     if args.first().map(String::as_str) == Some("convergence") {
         let q = args
             .get(1)

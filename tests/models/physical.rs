@@ -378,8 +378,8 @@ fn daylight_zenith_luminance_lies_between_the_published_fits() {
 
 /// Doubling every table size and sample count (bins 16 → 32) changes the `default` dome
 /// luminance by less than this for the sun from the zenith to 6° below the horizon
-/// (the end of civil twilight). Deeper twilight converges worse (4 % at −9°, 14 % at
-/// −12°); measured there and printed, not asserted.
+/// (the end of civil twilight). Deeper twilight converges worse (2.6 % at −9°, 19 % at
+/// −12°: the multiple-scattering directions); measured there and printed, not asserted.
 #[test]
 fn default_quality_converges_in_daylight() {
     const TOLERANCE: f64 = 0.01;

@@ -21,11 +21,13 @@
 //! Directions (where Hillaire uses 64 uniform samples of the sphere): a product grid of
 //! `directions` rays, `μ = x|x|` on midpoints `x` of [−1, 1] (denser at the horizon,
 //! where at twilight the lit air is seen) times the relative azimuth `φ = π y²` on
-//! midpoints `y` of [0, 1] (denser toward the sun's azimuth, where at twilight the lit
-//! air lies; measured: doubling the directions then changes the default dome at −12° by
-//! far less, see `examples/physical_frontier.rs knobs`) — the integrand is symmetric
-//! about the sun's vertical plane, so each ray stands for its mirror image too. Table: `μ_s = 2u − 1`, `r = r_bottom + v (r_top −
-//! r_bottom)` on the grid `i / (n − 1)` (Hillaire's mapping), bilinear lookup.
+//! midpoints `y` of [0, 1] (denser toward the sun's azimuth), about 8 `μ` per `φ` (see
+//! `direction_grid`) — the integrand is symmetric about the sun's vertical plane, so
+//! each ray stands for its mirror image too. At twilight the lit air is seen within a
+//! degree or two of the horizontal and these grids converge slowly: doubling the
+//! directions of `default` changes the dome by 1.6 % at −9° and 16 % at −12°
+//! (`examples/physical_frontier.rs knobs`; the horizontal illuminance at −12° by 10 %).
+//! Table: `μ_s = 2u − 1`, `r = r_bottom + v (r_top − r_bottom)` on the grid `i / (n − 1)` (Hillaire's mapping), bilinear lookup.
 
 use super::atmosphere::{
     along_ray, densities, distance_to_bottom, distance_to_top, exp_neg, exp_neg_f32,
