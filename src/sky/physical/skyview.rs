@@ -25,10 +25,13 @@
 //! `θ = θh + (π − θh) s²` — Hillaire's non-linear latitude mapping, denser at the
 //! horizon — with `s = i / (n − 1)`. The horizon row exists on both sides (the sky side,
 //! and the ground side where rays end on the ground); interpolation never crosses it.
+//! Texels hold the logarithm of each component and are interpolated bilinearly in it
+//! (departure from Hillaire's linear filtering: twilight falls off exponentially toward
+//! the shadowed horizon).
 
 use super::atmosphere::{
-    along_ray, cos_horizon, densities, distance_to_bottom, distance_to_top, exp_neg, mie_phase,
-    quadratic_sample, rayleigh_phase, Atmosphere, BOTTOM_RADIUS_M, MIE_G,
+    along_ray, cos_horizon, densities, distance_to_bottom, distance_to_top, exp_neg, exp_neg_f32,
+    mie_phase, quadratic_sample, rayleigh_phase, Atmosphere, BOTTOM_RADIUS_M, MIE_G,
 };
 use super::multiple::MultipleScatteringTable;
 use super::spectrum::MAX_BINS;
@@ -129,8 +132,14 @@ pub struct SkyViewSize {
     pub steps: usize,
 }
 
-/// One texel: XYZ (kcd/m² per sr⁻¹ of phase) of `S_R`, `S_M`, and XYZ (kcd/m²) of `S_ms`.
+/// One texel: XYZ (kcd/m² per sr⁻¹ of phase) of `S_R`, `S_M`, and XYZ (kcd/m²) of `S_ms`,
+/// each stored as `ln(v / scale)` (see [`SkyView`]).
 type Texel = [f32; 9];
+
+/// Smallest stored value relative to its component's largest in the table: texels below
+/// it (the planet's shadow) hold `ln` of it, an absolute error below 1e-9 of the sky's
+/// brightest value of that component.
+const LOG_FLOOR: f64 = 1e-9;
 
 /// Where a zenith angle falls in the table: the lower row and the weight of the next.
 #[derive(Debug, Clone, Copy)]
@@ -144,6 +153,8 @@ pub struct RowPosition {
 pub struct SkyView {
     size: SkyViewSize,
     horizon_zenith: f64,
+    /// The largest value of each texel component over the table (the `ln` reference).
+    scale: [f32; 9],
     data: Vec<Texel>,
 }
 
@@ -175,6 +186,7 @@ impl SkyView {
         let mut sky = Self {
             size,
             horizon_zenith,
+            scale: [0.0; 9],
             data: Vec::new(),
         };
         let (sin_s, cos_s) = sun_zenith.sin_cos();
@@ -193,9 +205,32 @@ impl SkyView {
                 let a = bins.to_xyz(&s.rayleigh);
                 let b = bins.to_xyz(&s.mie);
                 let c = bins.to_xyz(&s.multiple);
-                [a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]].map(|v| v.max(0.0) as f32)
+                [a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]].map(|v| v.max(0.0))
+            })
+            .collect::<Vec<[f64; 9]>>();
+        // Bilinear interpolation in ln v: near the horizon at twilight the radiance falls
+        // by an order of magnitude per degree toward the planet's shadow, nearly
+        // exponentially, which a linear interpolation between rows overestimates by up to
+        // 60 % at `default` (measured against `xyz_ray_marched` at θs 94°, θ 89.5°).
+        let mut scale = [0.0f64; 9];
+        for t in &data {
+            for k in 0..9 {
+                scale[k] = scale[k].max(t[k]);
+            }
+        }
+        let data = data
+            .iter()
+            .map(|t| {
+                std::array::from_fn(|k| {
+                    if scale[k] > 0.0 {
+                        (t[k] / scale[k]).max(LOG_FLOOR).ln() as f32
+                    } else {
+                        LOG_FLOOR.ln() as f32
+                    }
+                })
             })
             .collect();
+        sky.scale = scale.map(|v| v as f32);
         sky.data = data;
         sky
     }
@@ -247,7 +282,7 @@ impl SkyView {
         for k in 0..9 {
             let top = a[k] + wx * (b[k] - a[k]);
             let bottom = c[k] + wx * (d[k] - c[k]);
-            t[k] = top + p.weight * (bottom - top);
+            t[k] = self.scale[k] * exp_neg_f32(top + p.weight * (bottom - top));
         }
         let pr = 3.0 / (16.0 * std::f32::consts::PI) * (1.0 + nu * nu);
         let g = MIE_G as f32;
@@ -271,7 +306,7 @@ impl SkyView {
         let t: [f64; 9] = std::array::from_fn(|k| {
             let top = at(p.row, j, k) + wx * (at(p.row, j + 1, k) - at(p.row, j, k));
             let bottom = at(p.row + 1, j, k) + wx * (at(p.row + 1, j + 1, k) - at(p.row + 1, j, k));
-            top + wy * (bottom - top)
+            self.scale[k] as f64 * exp_neg(top + wy * (bottom - top))
         });
         let (pr, pm) = (rayleigh_phase(nu), mie_phase(MIE_G, nu));
         std::array::from_fn(|k| (pr * t[k] + pm * t[k + 3] + t[k + 6]).max(0.0))
