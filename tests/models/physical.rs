@@ -377,9 +377,10 @@ fn daylight_zenith_luminance_lies_between_the_published_fits() {
 }
 
 /// Doubling every table size and sample count (bins 16 → 32) changes the `default` dome
-/// luminance by less than this for the sun from the zenith to 6° below the horizon
-/// (the end of civil twilight). Deeper twilight converges worse (2.6 % at −9°, 19 % at
-/// −12°: the multiple-scattering directions); measured there and printed, not asserted.
+/// luminance by less than this for the sun from the zenith to 9° below the horizon
+/// (0.97 % there). Deeper twilight converges worse (1.5 % at −12°, 3.2 % at −15°, 7.3 % at
+/// −18°: the multiple-scattering steps, directions and sun texels, about equally);
+/// measured there and printed, not asserted.
 #[test]
 fn default_quality_converges_in_daylight() {
     const TOLERANCE: f64 = 0.01;
@@ -389,13 +390,15 @@ fn default_quality_converges_in_daylight() {
         knobs: s.knobs.doubled(),
         ..s
     });
-    for z in [0.0, 30.0, 60.0, 80.0, 90.0, 93.0, 96.0, 99.0, 102.0] {
+    for z in [
+        0.0, 30.0, 60.0, 80.0, 90.0, 93.0, 96.0, 99.0, 102.0, 105.0, 108.0,
+    ] {
         let d = l1_relative(
             &dome_luminance(&PhysicalSky::new(a.clone(), sun(z, 0.0)).unwrap()),
             &dome_luminance(&PhysicalSky::new(b.clone(), sun(z, 0.0)).unwrap()),
         );
         println!("θs {z}: default vs doubled {:.3} %", 100.0 * d);
-        if z <= 96.0 {
+        if z <= 99.0 {
             assert!(d < TOLERANCE, "θs {z}: {d}");
         }
     }
