@@ -18,10 +18,8 @@ const WIDTH: usize = 4096;
 const ROWS: usize = 1024;
 const RUNS: usize = 7;
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
+mod support;
+use support::median;
 
 /// (median ns per direction, mean Y of the grid, worst relative deviation from f64 on the
 /// subsample where Y exceeds 1e-3 of the mean).

@@ -18,10 +18,8 @@ use domegen::frame::SkyAngles;
 use domegen::sky::{sun_from_degrees, Conditions, Model, ModelKind, SkyModel};
 use std::time::Instant;
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
+mod support;
+use support::median;
 
 fn conditions(turbidity: f64) -> Conditions {
     Conditions {

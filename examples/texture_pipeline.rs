@@ -35,47 +35,17 @@ use domegen::pipeline::dome::{generate, DomeSettings, Timings};
 use domegen::sky::{sun_from_degrees, Preetham1999};
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::ImageEncoder;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-fn median_ms(runs: usize, mut f: impl FnMut()) -> f64 {
-    median(
-        (0..runs)
-            .map(|_| {
-                let t = Instant::now();
-                f();
-                t.elapsed().as_secs_f64() * 1e3
-            })
-            .collect(),
-    )
-}
+mod support;
+use support::{load_averages as load, median, median_ms};
 
 fn machine() -> String {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown CPU".into());
     format!(
-        "{cpu}, {} cores, simd path {}",
-        std::thread::available_parallelism().map_or(1, |n| n.get()),
+        "{}, simd path {}",
+        support::cpu_cores(),
         domegen::simd::simd_path()
     )
-}
-
-/// The 1-, 5- and 15-minute load averages, for the record of how busy the shared
-/// machine was.
-fn load() -> String {
-    std::fs::read_to_string("/proc/loadavg")
-        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
-        .unwrap_or_else(|_| "unknown".into())
 }
 
 fn main() {
