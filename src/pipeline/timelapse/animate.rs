@@ -31,7 +31,6 @@ use crate::error::{Error, Parameter, ParameterError};
 use crate::export::glb::animated::{self, AnimatedContent, MorphEncoding, SunKeyframes};
 use crate::export::glb::{self, sun::rotation_toward, SunLightContent};
 use crate::export::stage::{self, Transaction};
-use crate::geometry::dome::DomeMesh;
 use crate::pipeline::dome::{self as generate, DomeSettings, SunLightNode};
 use crate::sky::{Model, SkyModel};
 use crate::solar;
@@ -196,17 +195,7 @@ pub fn write_animation(
 ) -> Result<AnimationSummary, Error> {
     let started = Instant::now();
     settings.check()?;
-    let chosen_settings;
-    let settings = match chosen {
-        Some(c) => {
-            chosen_settings = DomeSettings {
-                dome: *c.mesh().spec(),
-                ..*settings
-            };
-            &chosen_settings
-        }
-        None => settings,
-    };
+    let settings = &super::settings_on(settings, chosen);
     check_rate(options.rate_s_per_hour)?;
     if settings.texture.is_some() {
         return Err(ParameterError::new(
@@ -219,18 +208,8 @@ pub fn write_animation(
     }
     let target = stage::plan(&[options.path.as_path()])?.remove(0);
     let frames = keyframe_frames(sequence, model, options.night)?;
-    let built;
-    let mesh = match chosen {
-        Some(c) => c.mesh(),
-        None => {
-            built = DomeMesh::new(settings.dome);
-            &built
-        }
-    };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads)
-        .build()
-        .map_err(|e| Error::ThreadPool(e.to_string()))?;
+    let mesh = &*super::mesh_on(settings, chosen);
+    let pool = super::pool(options.threads)?;
     let suns: Vec<solar::SolarPosition> = frames
         .iter()
         .map(|&i| sequence.sun_at(&sequence.frames()[i]))

@@ -253,11 +253,7 @@ pub fn choose_mesh(
         .iter()
         .map(|f| sequence.sun_at(f))
         .collect();
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Error::ThreadPool(e.to_string()))?
-        .install(|| choose_sequence_mesh(model, settings, &suns, night, bound))
+    pool(threads)?.install(|| choose_sequence_mesh(model, settings, &suns, night, bound))
 }
 
 /// The sky of a frame: the model's, the natural night sky of `--night` for a frame
@@ -292,6 +288,36 @@ fn check_out_dir(options: &RunOptions) -> Result<(), Error> {
     }
 }
 
+/// A rayon pool of `threads` threads (0 = all cores).
+pub(super) fn pool(threads: usize) -> Result<rayon::ThreadPool, Error> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::ThreadPool(e.to_string()))
+}
+
+/// `settings` with `chosen`'s segments and rings (`--max-error`), or as given.
+pub(super) fn settings_on(settings: &DomeSettings, chosen: Option<&SequenceMesh>) -> DomeSettings {
+    match chosen {
+        Some(c) => DomeSettings {
+            dome: *c.mesh().spec(),
+            ..*settings
+        },
+        None => *settings,
+    }
+}
+
+/// `chosen`'s mesh (`--max-error`), or the uniform one of `settings`.
+pub(super) fn mesh_on<'a>(
+    settings: &DomeSettings,
+    chosen: Option<&'a SequenceMesh>,
+) -> std::borrow::Cow<'a, DomeMesh> {
+    match chosen {
+        Some(c) => std::borrow::Cow::Borrowed(c.mesh()),
+        None => std::borrow::Cow::Owned(DomeMesh::new(settings.dome)),
+    }
+}
+
 fn run_with(
     sequence: &Sequence,
     model: &Model,
@@ -311,21 +337,8 @@ fn run_with(
         .iter()
         .map(|f| sequence.sun_at(f))
         .collect();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads)
-        .build()
-        .map_err(|e| Error::ThreadPool(e.to_string()))?;
-    let chosen_settings;
-    let settings = match &chosen {
-        Some(c) => {
-            chosen_settings = DomeSettings {
-                dome: *c.mesh().spec(),
-                ..*settings
-            };
-            &chosen_settings
-        }
-        None => settings,
-    };
+    let pool = pool(options.threads)?;
+    let settings = &settings_on(settings, chosen);
     let manifest_of = |suns: &[solar::SolarPosition], statuses: &[FrameStatus]| {
         let mut m = manifest_json(sequence, model, settings, suns, statuses);
         if let Some(c) = &chosen {
@@ -343,14 +356,7 @@ fn run_with(
     let new_identity = identity(&manifest_of(&[], &[]));
     let recorded = check_folder(sequence, &new_identity, options)?;
 
-    let built;
-    let mesh = match &chosen {
-        Some(c) => c.mesh(),
-        None => {
-            built = DomeMesh::new(settings.dome);
-            &built
-        }
-    };
+    let mesh = &*mesh_on(settings, chosen);
     let bar = if options.progress && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         let owned = sequence
             .frames()

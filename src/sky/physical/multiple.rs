@@ -93,6 +93,16 @@ fn mu_of_x(x: f64, mu_h: f64) -> (f64, f64) {
     )
 }
 
+/// Whether the ray from `r` along `μ` ends on the ground, and its length to the ground or
+/// the top of the atmosphere (m).
+#[inline]
+fn ray_end(r: f64, mu: f64) -> (bool, f64) {
+    match ray_intersects_ground(r, mu) {
+        true => (true, distance_to_bottom(r, mu)),
+        false => (false, distance_to_top(r, mu)),
+    }
+}
+
 /// `f_ms` at radius `r` (Hillaire 2020 eqs. 8–9), per bin: the share of isotropic light
 /// scattered once more around the point. It does not depend on the sun, so it is
 /// computed once per radius, on the full sphere.
@@ -108,11 +118,7 @@ fn f_ms_at(atmosphere: &Atmosphere, r: f64, size: &MultipleScatteringSize) -> [f
         let x = -1.0 + 2.0 * (i as f64 + 0.5) / n_mu as f64;
         let (mu, dmu) = mu_of_x(x, mu_h);
         let weight = dmu * 2.0 / n_mu as f64 * 2.0 * PI * p_u;
-        let length = if ray_intersects_ground(r, mu) {
-            distance_to_bottom(r, mu)
-        } else {
-            distance_to_top(r, mu)
-        };
+        let (_, length) = ray_end(r, mu);
         let steps = if length > 0.0 { size.steps } else { 0 };
         let mut tau = [0.0; MAX_BINS];
         for step in 0..steps {
@@ -208,12 +214,7 @@ impl LitDirections {
         let (r, mu_s) = (self.r, self.mu_s);
         let (mu, _) = mu_of_x(x, self.mu_h);
         let sin_v = (1.0 - mu * mu).max(0.0).sqrt();
-        let ground = ray_intersects_ground(r, mu);
-        let length = if ground {
-            distance_to_bottom(r, mu)
-        } else {
-            distance_to_top(r, mu)
-        };
+        let (ground, length) = ray_end(r, mu);
         let nu = sin_v * (PI * y * y).cos() * self.sin_s + mu * mu_s;
         if self.ground_reflects && ground && r * mu_s + length * nu > 0.0 {
             return true;
@@ -338,12 +339,7 @@ fn second_order(
             let (mu, dmu) = mu_of_x(x, mu_h);
             let weight = dmu * dx * w_phi;
             let sin_v = (1.0 - mu * mu).max(0.0).sqrt();
-            let ground = ray_intersects_ground(r, mu);
-            let length = if ground {
-                distance_to_bottom(r, mu)
-            } else {
-                distance_to_top(r, mu)
-            };
+            let (ground, length) = ray_end(r, mu);
             let nu = sin_v * phi.cos() * sin_s + mu * mu_s;
             // The ray in pieces: (start, end, lit).
             let pieces = match shadow_interval(r, mu, mu_s, nu, length) {
@@ -597,11 +593,7 @@ mod tests {
             phi in 0.0f64..PI,
         ) {
             let r = BOTTOM_RADIUS_M + h;
-            let length = if ray_intersects_ground(r, mu) {
-                distance_to_bottom(r, mu)
-            } else {
-                distance_to_top(r, mu)
-            };
+            let (_, length) = ray_end(r, mu);
             let nu = (1.0 - mu * mu).sqrt() * phi.cos() * (1.0 - mu_s * mu_s).sqrt() + mu * mu_s;
             let shadow = shadow_interval(r, mu, mu_s, nu, length);
             for i in 0..=400 {
