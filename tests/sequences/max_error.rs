@@ -18,7 +18,7 @@ use domegen::sky::physical::Quality;
 use domegen::sky::{sun_from_degrees, Conditions, Model, ModelKind, SkyModel};
 use rayon::prelude::*;
 use std::f64::consts::{FRAC_PI_2, TAU};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::OnceLock;
 
 /// The bound the sequences are run at (ΔE00).
@@ -64,19 +64,7 @@ fn run(extra: &[&str], dir: &Path) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
-fn manifest(dir: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap()
-}
-
-fn frame_files(dir: &Path) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "glb"))
-        .collect();
-    v.sort();
-    v
-}
+use crate::timelapse::{frames as frame_files, manifest};
 
 /// The full run every test below compares with, made once.
 fn full_run() -> &'static (tempfile::TempDir, String) {
