@@ -83,3 +83,51 @@ pub fn domegen_ok(args: &[&str], dir: &std::path::Path) -> std::process::Output 
     );
     out
 }
+
+/// The colour a renderer shows along unit `d`, over candidate triangles given as (corner
+/// directions, corner colours): barycentric weights by Möller–Trumbore (written out here,
+/// independent of the library) for rays from the origin; of the triangles the ray
+/// crosses, the one whose smallest weight is largest (which absorbs rounding on shared
+/// edges), its weights clamped at 0 and renormalised. Returns that smallest weight
+/// (−∞ when no triangle is crossed) and the colour.
+pub fn shown_by_ray(
+    d: [f64; 3],
+    candidates: impl IntoIterator<Item = ([[f64; 3]; 3], [[f64; 3]; 3])>,
+) -> (f64, [f64; 3]) {
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let mut best = (f64::NEG_INFINITY, [0.0; 3]);
+    for (p, colours) in candidates {
+        let (e1, e2) = (sub(p[1], p[0]), sub(p[2], p[0]));
+        let h = cross(d, e2);
+        let det = dot(e1, h);
+        if det.abs() < 1e-300 {
+            continue;
+        }
+        let s = [-p[0][0], -p[0][1], -p[0][2]];
+        let u = dot(s, h) / det;
+        let q = cross(s, e1);
+        let v = dot(d, q) / det;
+        if dot(e2, q) / det <= 0.0 {
+            continue;
+        }
+        let w = [1.0 - u - v, u, v];
+        let score = w[0].min(w[1]).min(w[2]);
+        if score > best.0 {
+            let w = w.map(|x| x.max(0.0));
+            let sum: f64 = w.iter().sum();
+            best = (
+                score,
+                [0, 1, 2].map(|ch| (0..3).map(|k| w[k] * colours[k][ch]).sum::<f64>() / sum),
+            );
+        }
+    }
+    best
+}

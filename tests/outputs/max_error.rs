@@ -37,46 +37,14 @@ fn shown_brute_force(mesh: &DomeMesh, colours: &[[f32; 3]], d: [f64; 3]) -> [f64
 
 /// [`shown_brute_force`] over unit vertex directions and a triangle list.
 fn shown_among(dirs: &[[f64; 3]], indices: &[u32], colours: &[[f32; 3]], d: [f64; 3]) -> [f64; 3] {
-    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-    let cross = |a: [f64; 3], b: [f64; 3]| {
-        [
-            a[1] * b[2] - a[2] * b[1],
-            a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0],
-        ]
-    };
-    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-    let mut best = (f64::NEG_INFINITY, [0.0; 3]);
-    for tri in indices.chunks_exact(3) {
-        let p: Vec<[f64; 3]> = tri.iter().map(|&i| dirs[i as usize]).collect();
-        let (e1, e2) = (sub(p[1], p[0]), sub(p[2], p[0]));
-        let h = cross(d, e2);
-        let det = dot(e1, h);
-        if det.abs() < 1e-300 {
-            continue;
-        }
-        let s = [-p[0][0], -p[0][1], -p[0][2]];
-        let u = dot(s, h) / det;
-        let q = cross(s, e1);
-        let v = dot(d, q) / det;
-        if dot(e2, q) / det <= 0.0 {
-            continue;
-        }
-        let w = [1.0 - u - v, u, v];
-        let score = w[0].min(w[1]).min(w[2]);
-        if score > best.0 {
-            let mut c = [0.0; 3];
-            for k in 0..3 {
-                let col = colours[tri[k] as usize];
-                for ch in 0..3 {
-                    c[ch] += w[k].max(0.0) * col[ch] as f64;
-                }
-            }
-            let sum: f64 = w.iter().map(|x| x.max(0.0)).sum();
-            best = (score, c.map(|x| x / sum));
-        }
-    }
-    best.1
+    let corner = |t: &[u32], k: usize| t[k] as usize;
+    let triangles = indices.chunks_exact(3).map(|t| {
+        (
+            [0, 1, 2].map(|k| dirs[corner(t, k)]),
+            [0, 1, 2].map(|k| colours[corner(t, k)].map(f64::from)),
+        )
+    });
+    crate::common::shown_by_ray(d, triangles).1
 }
 
 fn check_unseen_directions(sky: &dyn SkyModel, label: &str) {

@@ -194,44 +194,11 @@ impl Lookup {
         let (z, phi) = angles(d);
         let r = ((z.to_degrees() / BIN_DEG) as usize).min(ROWS - 1);
         let c = ((phi.to_degrees() / BIN_DEG) as usize).min(COLS - 1);
-        let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-        let cross = |a: [f64; 3], b: [f64; 3]| {
-            [
-                a[1] * b[2] - a[2] * b[1],
-                a[2] * b[0] - a[0] * b[2],
-                a[0] * b[1] - a[1] * b[0],
-            ]
-        };
-        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-        let mut best = (f64::NEG_INFINITY, [0.0; 3]);
-        for &t in &self.bins[r * COLS + c] {
-            let p = f.triangles[t].map(|i| f.dirs[i]);
-            let (e1, e2) = (sub(p[1], p[0]), sub(p[2], p[0]));
-            let h = cross(d, e2);
-            let det = dot(e1, h);
-            if det.abs() < 1e-300 {
-                continue;
-            }
-            let s = [-p[0][0], -p[0][1], -p[0][2]];
-            let u = dot(s, h) / det;
-            let q = cross(s, e1);
-            let v = dot(d, q) / det;
-            if dot(e2, q) / det <= 0.0 {
-                continue;
-            }
-            let w = [1.0 - u - v, u, v];
-            let score = w[0].min(w[1]).min(w[2]);
-            if score > best.0 {
-                let w = w.map(|x| x.max(0.0));
-                let sum: f64 = w.iter().sum();
-                let tri = f.triangles[t];
-                best = (
-                    score,
-                    [0, 1, 2]
-                        .map(|ch| (0..3).map(|k| w[k] * f.colours[tri[k]][ch]).sum::<f64>() / sum),
-                );
-            }
-        }
+        let candidates = self.bins[r * COLS + c].iter().map(|&t| {
+            let tri = f.triangles[t];
+            (tri.map(|i| f.dirs[i]), tri.map(|i| f.colours[i]))
+        });
+        let best = crate::common::shown_by_ray(d, candidates);
         assert!(
             best.0 > -1e-6,
             "no triangle contains {d:?} (best weight {})",
