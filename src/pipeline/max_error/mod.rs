@@ -443,6 +443,24 @@ pub fn extras(bound: MaxError, t: &Tessellation) -> Vec<(&'static str, serde_jso
     ]
 }
 
+/// `--max-error` chooses where vertex colours are: refused with `--texture`, whose
+/// colours are evaluated per texel.
+pub(crate) fn refuse_texture(
+    settings: &super::dome::DomeSettings,
+    bound: MaxError,
+) -> Result<(), crate::error::Error> {
+    if settings.texture.is_some() {
+        return Err(ParameterError::new(
+            Parameter::MaxError,
+            bound.get(),
+            "--max-error without --texture",
+            "a texture is evaluated per texel; --max-error chooses where vertex colours are",
+        )
+        .into());
+    }
+    Ok(())
+}
+
 /// Writes the cheapest vertex-coloured dome meeting `bound` for `sky`, and the extra
 /// outputs asked for (preview, environment map, `.osgt`, terrain, sun light and disc),
 /// through the one write path ([`super::dome::generate_on`]: plan, stage, read back,
@@ -456,15 +474,7 @@ pub fn write_dome(
     path: &std::path::Path,
     outputs: &super::dome::Extras,
 ) -> Result<(Tessellation, super::dome::Report), crate::error::Error> {
-    if settings.texture.is_some() {
-        return Err(ParameterError::new(
-            Parameter::MaxError,
-            bound.get(),
-            "--max-error without --texture",
-            "a texture is evaluated per texel; --max-error chooses where vertex colours are",
-        )
-        .into());
-    }
+    refuse_texture(settings, bound)?;
     let mut paths = vec![path];
     paths.extend(outputs.preview.as_ref().map(|p| p.path.as_path()));
     paths.extend(outputs.environment.as_ref().map(|e| e.path.as_path()));

@@ -103,15 +103,7 @@ pub fn choose_sequence_mesh(
     night: bool,
     bound: MaxError,
 ) -> Result<SequenceMesh, Error> {
-    if settings.texture.is_some() {
-        return Err(ParameterError::new(
-            Parameter::MaxError,
-            bound.get(),
-            "--max-error without --texture",
-            "a texture is evaluated per texel; --max-error chooses where vertex colours are",
-        )
-        .into());
-    }
+    me::refuse_texture(settings, bound)?;
     let (display, radius_m) = (settings.display(), settings.dome.radius_m());
     let mut days = Vec::new();
     let mut nights = Vec::new();
