@@ -29,7 +29,7 @@
 //!
 //! It also prototypes three other vertex placements with the library's topology and
 //! measures them on the same plot: rings where this sky's colour curves fastest along θ
-//! ([`adaptive_ring_zeniths`] of [`curvature_density`]), one sun-independent
+//! ([`ring_zeniths_from_density`] of [`curvature_density`]), one sun-independent
 //! horizon-weighted placement ([`fixed_density`]), and a vertex on the sun
 //! ([`sun_aligned_zeniths`] and the columns turned to the sun's azimuth).
 
@@ -37,9 +37,10 @@ use domegen::bake::{self, ColourEncoding, Precision, TextureSpec};
 use domegen::colour::delta_e::{ciede2000, srgb_to_lab};
 use domegen::colour::{linear_to_srgb8, srgb_to_linear, Tonemap};
 use domegen::frame::{angle_between, SkyAngles};
-use domegen::geometry::adaptive::mesh_with_rings;
+use domegen::geometry::adaptive::{mesh_with_rings, ring_zeniths_from_density};
 use domegen::geometry::dome::{default_rings, DomeMesh, DomeSpec};
 use domegen::pipeline::dome::{self as generate, DomeSettings, Timings};
+use domegen::pipeline::max_error;
 use domegen::sky::preetham::kernel::SkyKernelF32;
 use domegen::sky::{sun_from_degrees, Preetham1999};
 use rayon::prelude::*;
@@ -380,83 +381,11 @@ fn settings_of(kind: Kind, precision: Precision) -> DomeSettings {
 // ---------------------------------------------------------------------------------
 // Adaptive ring placement (prototype)
 
-/// θ samples of the profile the placement is derived from.
-const PROFILE_STEPS: usize = 360;
-
-/// `ρ(θ)`: how fast this sky's colour curves along θ, the root of the largest second
-/// difference of CIELAB over the azimuths φs, φs ± 90°, φs + 180°. Linear interpolation
-/// over a band of height h errs by about h²·|f″|/8, so bands of equal ∫√|f″| dθ have
-/// equal error.
+/// `ρ(θ)`: how fast this sky's colour curves along θ (the library's
+/// [`max_error::curvature_density`], which grew out of this prototype); rings at equal
+/// steps of its integral are [`ring_zeniths_from_density`].
 fn curvature_density(sky: &Preetham1999) -> Vec<f64> {
-    let phis: Vec<f64> = (0..4)
-        .map(|k| sky.sun().azimuth + k as f64 * FRAC_PI_2)
-        .collect();
-    let h = FRAC_PI_2 / PROFILE_STEPS as f64;
-    let lab: Vec<Vec<[f64; 3]>> = phis
-        .iter()
-        .map(|&p| {
-            (0..=PROFILE_STEPS)
-                .map(|k| {
-                    let d = SkyAngles {
-                        zenith: k as f64 * h,
-                        azimuth: p,
-                    }
-                    .direction();
-                    srgb_to_lab(bake::display_linear_rgb(sky, Tonemap::Seed, d))
-                })
-                .collect()
-        })
-        .collect();
-    let mut rho = vec![0.0f64; PROFILE_STEPS + 1];
-    for profile in &lab {
-        for k in 1..PROFILE_STEPS {
-            let d2: f64 = (0..3)
-                .map(|c| (profile[k + 1][c] - 2.0 * profile[k][c] + profile[k - 1][c]).powi(2))
-                .sum::<f64>()
-                .sqrt()
-                / (h * h);
-            rho[k] = rho[k].max(d2.sqrt());
-        }
-    }
-    rho[0] = rho[1];
-    rho[PROFILE_STEPS] = rho[PROFILE_STEPS - 1];
-    rho
-}
-
-/// Ring zenith angles θ₁ < … < θ_N = π/2 that split ∫ρ dθ into equal parts, after
-/// widening ρ by a running maximum over ±1.5° (the kinks of the clamp make f″ spiky)
-/// and flooring it at its mean, so that at least half the rings stay spread evenly (the
-/// error across the azimuth, which rings cannot fix, lives everywhere; a lower floor
-/// starves coarse domes: at 35 % of the mean a 32 × 8 dome erred twice as much).
-fn adaptive_ring_zeniths(rho: &[f64], rings: u32) -> Vec<f64> {
-    let steps = rho.len() - 1;
-    let h = FRAC_PI_2 / steps as f64;
-    let reach = (1.5f64.to_radians() / h).round() as usize;
-    let widened: Vec<f64> = (0..=steps)
-        .map(|k| {
-            let lo = k.saturating_sub(reach);
-            let hi = (k + reach).min(steps);
-            rho[lo..=hi].iter().copied().fold(0.0, f64::max)
-        })
-        .collect();
-    let mean = widened.iter().sum::<f64>() / widened.len() as f64;
-    let dens: Vec<f64> = widened.iter().map(|&r| r.max(mean)).collect();
-    let mut cdf = vec![0.0f64; steps + 1];
-    for k in 1..=steps {
-        cdf[k] = cdf[k - 1] + 0.5 * (dens[k] + dens[k - 1]) * h;
-    }
-    let total = cdf[steps];
-    (1..=rings)
-        .map(|i| {
-            if i == rings {
-                return FRAC_PI_2;
-            }
-            let target = total * i as f64 / rings as f64;
-            let k = cdf.partition_point(|&c| c < target).clamp(1, steps);
-            let f = (target - cdf[k - 1]) / (cdf[k] - cdf[k - 1]).max(1e-300);
-            (k as f64 - 1.0 + f) * h
-        })
-        .collect()
+    max_error::curvature_density(&[sky], Tonemap::Seed.into())
 }
 
 /// Ring zenith angles that put ring k on the sun (θs), uniform on either side:
@@ -483,17 +412,21 @@ fn sun_aligned_zeniths(sun_zenith: f64, rings: u32) -> Vec<f64> {
 /// The sun-independent density: the largest ρ over 133 skies (θs 2.5°, 7.5°, … 87.5° and
 /// 90°; T 1.7–10).
 fn fixed_density() -> Vec<f64> {
-    let mut rho = vec![0.0f64; PROFILE_STEPS + 1];
-    for t in [1.7, 2.0, 3.0, 4.5, 6.0, 8.0, 10.0] {
-        // Sun zenith angles between (not at) the test suns', plus the horizon.
-        for zs in (0..18).map(|k| 2.5 + 5.0 * k as f64).chain([90.0]) {
-            let r = curvature_density(&sky_of(zs, 0.0, t));
-            for k in 0..rho.len() {
-                rho[k] = rho[k].max(r[k]);
-            }
-        }
-    }
-    rho
+    // Sun zenith angles between (not at) the test suns', plus the horizon.
+    let skies: Vec<Preetham1999> = [1.7, 2.0, 3.0, 4.5, 6.0, 8.0, 10.0]
+        .into_iter()
+        .flat_map(|t| {
+            (0..18)
+                .map(|k| 2.5 + 5.0 * k as f64)
+                .chain([90.0])
+                .map(move |zs| sky_of(zs, 0.0, t))
+        })
+        .collect();
+    let skies: Vec<&dyn domegen::sky::SkyModel> = skies
+        .iter()
+        .map(|s| s as &dyn domegen::sky::SkyModel)
+        .collect();
+    max_error::curvature_density(&skies, Tonemap::Seed.into())
 }
 
 /// Ray–triangle lookup for a mesh with arbitrary ring zenith angles (what
@@ -677,12 +610,15 @@ fn build_mesh(sky: &Preetham1999, config: &Config, fixed: &[f64]) -> (DomeMesh, 
         } => {
             let t = Instant::now();
             let (zeniths, offset) = match placement {
-                Placement::PerSky => (adaptive_ring_zeniths(&curvature_density(sky), rings), 0.0),
+                Placement::PerSky => (
+                    ring_zeniths_from_density(&curvature_density(sky), rings),
+                    0.0,
+                ),
                 Placement::SunAligned => (
                     sun_aligned_zeniths(sky.sun().zenith, rings),
                     sky.sun().azimuth,
                 ),
-                _ => (adaptive_ring_zeniths(fixed, rings), 0.0),
+                _ => (ring_zeniths_from_density(fixed, rings), 0.0),
             };
             let placing = t.elapsed();
             (mesh_with_rings(settings.dome, &zeniths, offset), placing)
@@ -1322,16 +1258,17 @@ fn markdown(
         s,
         "\n## Prototype ring placements\n\n\
          *per-sky*: rings at equal steps of ∫ρ dθ, ρ(θ) = √‖∂²Lab/∂θ²‖ of this sky along \
-         φs, φs ± 90°, φs + 180° ({PROFILE_STEPS} steps of θ), widened by a running max over ±1.5° \
+         φs, φs ± 90°, φs + 180° ({} steps of θ), widened by a running max over ±1.5° \
          and floored at its mean (so about half the rings stay evenly spread); its cost is in the \
          tessellate column. *fixed*: the same with ρ the largest over 133 skies (θs every 5° \
          from 2.5° to 87.5° and 90°, T 1.7–10): one sun-independent table, no cost per sky. \
          *vertex on the sun*: ring k = round(N·θs/90°) exactly at θs, uniform rings above and \
          below it, and the columns turned by φs so that column 0 passes through the sun; no cost \
-         per sky. The fixed ring zenith angles, degrees:\n"
+         per sky. The fixed ring zenith angles, degrees:\n",
+        fixed.len() - 1
     );
     for n in [16u32, 32, 64] {
-        let z = adaptive_ring_zeniths(fixed, n);
+        let z = ring_zeniths_from_density(fixed, n);
         let list: Vec<String> = z.iter().map(|t| format!("{:.2}", t.to_degrees())).collect();
         let _ = writeln!(s, "- N = {n}: {}", list.join(", "));
     }
