@@ -114,7 +114,7 @@ fn f_ms_at(atmosphere: &Atmosphere, r: f64, size: &MultipleScatteringSize) -> [f
     let (n_mu, _) = direction_grid(size.directions);
     let mu_h = cos_horizon(r);
     for i in 0..n_mu {
-        // μ = x|x| on midpoints x of [−1, 1]; the azimuth integrates to 2π.
+        // μ of midpoints x of [−1, 1] (`mu_of_x`); the azimuth integrates to 2π.
         let x = -1.0 + 2.0 * (i as f64 + 0.5) / n_mu as f64;
         let (mu, dmu) = mu_of_x(x, mu_h);
         let weight = dmu * 2.0 / n_mu as f64 * 2.0 * PI * p_u;
@@ -191,7 +191,7 @@ fn shadow_interval(r: f64, mu: f64, mu_s: f64, nu: f64, length: f64) -> Option<(
 /// length is 0 up to rounding).
 const MIN_RAY_M: f64 = 1.0;
 
-/// Scan resolution of the lit directions: `x` (of `μ = x|x|`) and `y` (of `φ = π y²`)
+/// Scan resolution of the lit directions: `x` (of [`mu_of_x`]) and `y` (of `φ = π y²`)
 /// steps, each boundary then refined by [`BISECTIONS`] halvings.
 const SCAN_MU: usize = 64;
 const SCAN_PHI: usize = 32;
@@ -208,8 +208,8 @@ struct LitDirections {
 }
 
 impl LitDirections {
-    /// Whether the ray `(x, y)` (`μ = x|x|`, `φ = π y²`) meets sunlit air, or lit
-    /// ground when `ground_reflects`.
+    /// Whether the ray `(x, y)` (`μ` of [`mu_of_x`], `φ = π y²`) meets sunlit air, or
+    /// lit ground when `ground_reflects`.
     fn lit(&self, x: f64, y: f64) -> bool {
         let (r, mu_s) = (self.r, self.mu_s);
         let (mu, _) = mu_of_x(x, self.mu_h);
@@ -225,11 +225,10 @@ impl LitDirections {
         }
     }
 
-    /// The scan's lit `x` indices in column `y`, first and last.
+    /// The scan's lit `x` indices in column `y` ([`scan_x`]), first and last.
     fn scan_column(&self, y: f64) -> Option<(usize, usize)> {
-        let x_of = |i: usize| -1.0 + 2.0 * (i as f64 + 0.5) / SCAN_MU as f64;
-        let first = (0..SCAN_MU).find(|&i| self.lit(x_of(i), y))?;
-        let last = (first..SCAN_MU).rev().find(|&i| self.lit(x_of(i), y))?;
+        let first = (0..SCAN_MU).find(|&i| self.lit(scan_x(i), y))?;
+        let last = (first..SCAN_MU).rev().find(|&i| self.lit(scan_x(i), y))?;
         Some((first, last))
     }
 
@@ -248,46 +247,49 @@ impl LitDirections {
         if last + 1 == SCAN_PHI {
             return Some(1.0);
         }
-        let (mut lit, mut dark) = (y_of(last), y_of(last + 1));
-        for _ in 0..BISECTIONS {
-            let mid = 0.5 * (lit + dark);
-            match self.scan_column(mid).is_some() {
-                true => lit = mid,
-                false => dark = mid,
-            }
-        }
-        Some(dark)
+        Some(bisect(y_of(last), y_of(last + 1), |y| {
+            self.scan_column(y).is_some()
+        }))
     }
 
     /// The lit `x` range of column `y`: from the scan, each end refined by bisection
     /// between the last dark and the first lit scan point (the ends of `[−1, 1]` stay).
     fn column_range(&self, y: f64) -> Option<(f64, f64)> {
-        let x_of = |i: usize| -1.0 + 2.0 * (i as f64 + 0.5) / SCAN_MU as f64;
         let (first, last) = self.scan_column(y)?;
-        let refine = |mut lit: f64, mut dark: f64| {
-            for _ in 0..BISECTIONS {
-                let mid = 0.5 * (lit + dark);
-                match self.lit(mid, y) {
-                    true => lit = mid,
-                    false => dark = mid,
-                }
-            }
-            dark
-        };
+        let refine = |lit: f64, dark: f64| bisect(lit, dark, |x| self.lit(x, y));
         let lo = match first {
             0 => -1.0,
-            i => refine(x_of(i), x_of(i - 1)),
+            i => refine(scan_x(i), scan_x(i - 1)),
         };
         let hi = match last + 1 == SCAN_MU {
             true => 1.0,
-            false => refine(x_of(last), x_of(last + 1)),
+            false => refine(scan_x(last), scan_x(last + 1)),
         };
         Some((lo, hi))
     }
 }
 
+/// The scan's `x` of index `i`: midpoints of [−1, 1].
+#[inline]
+fn scan_x(i: usize) -> f64 {
+    -1.0 + 2.0 * (i as f64 + 0.5) / SCAN_MU as f64
+}
+
+/// The boundary between a `lit` and a `dark` coordinate of `is_lit`, by [`BISECTIONS`]
+/// halvings; the dark end of the last interval (nothing lit is cut off).
+fn bisect(mut lit: f64, mut dark: f64, is_lit: impl Fn(f64) -> bool) -> f64 {
+    for _ in 0..BISECTIONS {
+        let mid = 0.5 * (lit + dark);
+        match is_lit(mid) {
+            true => lit = mid,
+            false => dark = mid,
+        }
+    }
+    dark
+}
+
 /// `L_2nd` at one point (Hillaire 2020 eqs. 6–7), per bin: directions on the grid of
-/// the module docs spread over the [`lit_hull`]; along each ray, the part in the
+/// the module docs spread over the lit directions ([`LitDirections`]); along each ray, the part in the
 /// planet's shadow ([`shadow_interval`]) is marched for its optical depth only and each
 /// lit part with `steps` samples of its own.
 fn second_order(
@@ -334,7 +336,7 @@ fn second_order(
         };
         let dx = (x_hi - x_lo) / n_mu as f64;
         for i in 0..n_mu {
-            // μ = x|x| on midpoints x of [x_lo, x_hi]: denser at the horizon; dμ = 2|x| dx.
+            // μ of midpoints x of [x_lo, x_hi] (`mu_of_x`: gathered at the grazing ray).
             let x = x_lo + (i as f64 + 0.5) * dx;
             let (mu, dmu) = mu_of_x(x, mu_h);
             let weight = dmu * dx * w_phi;
