@@ -239,7 +239,7 @@ pub(super) fn run_timelapse(t: &TimelapseArgs) -> Result<String, Error> {
             ));
         }
         if let Some(c) = &chosen {
-            line.push_str(&chosen_line(&c.chosen(), c.bound.get()));
+            line.push_str(&chosen_line(c));
         }
         lines.push(line);
     }
@@ -247,7 +247,8 @@ pub(super) fn run_timelapse(t: &TimelapseArgs) -> Result<String, Error> {
 }
 
 /// The output line's account of a `--max-error` mesh.
-fn chosen_line(c: &timelapse::ChosenMesh, bound: f64) -> String {
+fn chosen_line(m: &timelapse::SequenceMesh) -> String {
+    let (c, bound) = (m.chosen(), m.bound.get());
     format!(
         "; one mesh for every frame: {} segments x {} rings ({} vertices), worst frame max ΔE00 {:.3} (bound {bound}), {} frames searched in {} passes",
         c.segments,
@@ -268,10 +269,7 @@ fn run_frames(
         Some(c) => timelapse::run_on_mesh(&t.sequence, &t.model, &t.settings, &t.options, c)?,
         None => timelapse::run(&t.sequence, &t.model, &t.settings, &t.options)?,
     };
-    let chosen = match (&r.max_error, chosen) {
-        (Some(c), Some(m)) => chosen_line(c, m.bound.get()),
-        _ => String::new(),
-    };
+    let chosen = chosen.map_or_else(String::new, chosen_line);
     Ok(format!(
         "wrote {} of {} frames to {} in {:.2} s ({} kept, {} below the horizon, {} left to other shards); manifest {}{chosen}",
         r.count(S::Written),
