@@ -202,31 +202,11 @@ pub fn run(
     run_with(sequence, model, settings, options, None)
 }
 
-/// [`run`] with `--max-error`: every frame on the one mesh [`choose_mesh`] picks for
-/// the whole sequence (so every shard and a resumed run pick the same);
-/// `settings.dome`'s segments and rings are replaced by the chosen mesh's, and each
-/// frame's extras and the manifest record what that frame achieves on it.
-pub fn run_max_error(
-    sequence: &Sequence,
-    model: &Model,
-    settings: &DomeSettings,
-    options: &RunOptions,
-    bound: crate::pipeline::max_error::MaxError,
-) -> Result<Summary, Error> {
-    check_out_dir(options)?;
-    let chosen = choose_mesh(
-        sequence,
-        model,
-        settings,
-        options.night,
-        bound,
-        options.threads,
-    )?;
-    run_with(sequence, model, settings, options, Some(&chosen))
-}
-
-/// [`run`] on a mesh [`choose_mesh`] chose for this sequence (`--max-error`, when the
-/// same mesh also serves an animated file).
+/// [`run`] with `--max-error`: every frame on the one mesh [`choose_mesh`] chose for
+/// this sequence (so every shard and a resumed run use the same, and an animated file
+/// can share it); `settings.dome`'s segments and rings are replaced by the chosen
+/// mesh's, and each frame's extras and the manifest record what that frame achieves on
+/// it.
 pub fn run_on_mesh(
     sequence: &Sequence,
     model: &Model,
@@ -278,16 +258,6 @@ pub(crate) fn night_sky(model: &Model, sun: &solar::SolarPosition) -> crate::sky
     )
 }
 
-fn check_out_dir(options: &RunOptions) -> Result<(), Error> {
-    match options.out_dir.is_dir() {
-        true => Ok(()),
-        false => Err(Error::OutputPath {
-            path: options.out_dir.clone(),
-            why: "is not an existing folder".into(),
-        }),
-    }
-}
-
 /// A rayon pool of `threads` threads (0 = all cores).
 pub(super) fn pool(threads: usize) -> Result<rayon::ThreadPool, Error> {
     rayon::ThreadPoolBuilder::new()
@@ -327,7 +297,12 @@ fn run_with(
 ) -> Result<Summary, Error> {
     let started = Instant::now();
     settings.check()?;
-    check_out_dir(options)?;
+    if !options.out_dir.is_dir() {
+        return Err(Error::OutputPath {
+            path: options.out_dir.clone(),
+            why: "is not an existing folder".into(),
+        });
+    }
     let manifest_path = options.out_dir.join("manifest.json");
     let manifest_target = stage::check_output_path(&manifest_path)?;
     // One run per folder; stale temporary files of killed runs are swept here.
