@@ -6,6 +6,10 @@ mod cli;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    // Ctrl-C, SIGTERM and SIGHUP remove the run's temporary files and locks.
+    if let Err(e) = domegen::export::interrupt::install() {
+        eprintln!("warning: cannot handle signals ({e}); an interrupted run may leave temporary files for the next run to sweep");
+    }
     let job = match cli::parse() {
         Ok(job) => job,
         Err(cli::Exit::Clap(e)) => {

@@ -117,6 +117,15 @@ pub(super) fn validate_timelapse(
     }
     // Checked here, created only when the run starts: validation has no side effects.
     let out_dir = t.out_dir;
+    if write_frames && !out_dir.exists() && out_dir.is_symlink() {
+        return Err(format!(
+            "--out-dir {}: is a dangling symlink; point it at a folder, remove it, or give another folder",
+            out_dir.display()
+        ));
+    }
+    if let (true, Some(a)) = (write_frames, &animate) {
+        check_animate_outside_frames(&a.path, &out_dir)?;
+    }
     if write_frames && out_dir.exists() && !out_dir.is_dir() {
         return Err(format!(
             "--out-dir {}: exists and is not a folder; give a folder for the frames",
@@ -152,6 +161,33 @@ pub(super) fn validate_timelapse(
         animate,
         max_error,
     })
+}
+
+/// Refuses an `--animate` file that would land on a file of the frame folder: a frame,
+/// the manifest or one of domegen's own files there.
+fn check_animate_outside_frames(
+    animate: &std::path::Path,
+    out_dir: &std::path::Path,
+) -> Result<(), String> {
+    let canonical = |p: &std::path::Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+    let parent = domegen::export::stage::parent_dir(animate);
+    let name = animate
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let managed = timelapse::is_frame_name(&name)
+        || name == "manifest.json"
+        || name.starts_with(domegen::export::stage::TEMP_PREFIX)
+        || name == domegen::export::lock::LOCK_NAME;
+    if managed && canonical(&parent) == canonical(out_dir) {
+        return Err(format!(
+            "--animate {}: is {} of the frame folder --out-dir {} (frames, manifest.json and domegen's lock and temporary files live there); give the animated file another name or folder",
+            animate.display(),
+            if name == "manifest.json" { "the manifest".to_string() } else { format!("the name of a file ({name})") },
+            out_dir.display()
+        ));
+    }
+    Ok(())
 }
 
 /// `--animate`: refuses what an animated file cannot hold, before any work.
@@ -270,8 +306,20 @@ fn run_frames(
         None => timelapse::run(&t.sequence, &t.model, &t.settings, &t.options)?,
     };
     let chosen = chosen.map_or_else(String::new, chosen_line);
+    let left = if r.left.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "; note: left in place, not frames of the replaced sequence: {}",
+            r.left
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
     Ok(format!(
-        "wrote {} of {} frames to {} in {:.2} s ({} kept, {} below the horizon, {} left to other shards); manifest {}{chosen}",
+        "wrote {} of {} frames to {} in {:.2} s ({} kept, {} below the horizon, {} left to other shards); manifest {}{chosen}{left}",
         r.count(S::Written),
         r.statuses.len(),
         t.options.out_dir.display(),

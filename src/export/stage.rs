@@ -44,31 +44,7 @@ fn bad(path: &Path, why: impl Into<String>) -> Error {
     }
 }
 
-/// The kind of a non-regular file, for messages.
-fn kind_of(meta: &std::fs::Metadata) -> &'static str {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::FileTypeExt;
-        let t = meta.file_type();
-        if t.is_block_device() {
-            return "a block device";
-        }
-        if t.is_char_device() {
-            return "a character device";
-        }
-        if t.is_fifo() {
-            return "a FIFO (named pipe)";
-        }
-        if t.is_socket() {
-            return "a socket";
-        }
-    }
-    if meta.is_dir() {
-        "a directory"
-    } else {
-        "not a regular file"
-    }
-}
+use super::safe_fs::kind_of;
 
 /// Checks one output path (see the module docs) and resolves a symlink to its target.
 pub fn check_output_path(path: &Path) -> Result<Target, Error> {
@@ -142,10 +118,13 @@ pub fn check_output_path(path: &Path) -> Result<Target, Error> {
         Ok(m) if !m.is_dir() => {
             return Err(bad(path, format!("{} is not a folder", dir.display())))
         }
-        Ok(m) if m.permissions().readonly() => {
+        Ok(_) if !super::lock::writable(&dir) => {
             return Err(bad(
                 path,
-                format!("the folder {} is not writable", dir.display()),
+                format!(
+                    "the folder {} is not writable (permissions or a read-only file system)",
+                    dir.display()
+                ),
             ))
         }
         Ok(_) => {}
@@ -154,6 +133,29 @@ pub fn check_output_path(path: &Path) -> Result<Target, Error> {
         given: path.to_path_buf(),
         resolved,
     })
+}
+
+/// Checks a file name in a folder domegen manages (a sequence's frames and manifest),
+/// held as `folder`: what is there must be a regular file or nothing; a symlink is
+/// refused, never followed, and nothing is written through it.
+pub fn check_managed_path(folder: &super::lock::Folder, name: &str) -> Result<Target, Error> {
+    let given = folder.shown_at(name);
+    let resolved = folder.at(name);
+    if name.len() > FILE_NAME_MAX {
+        return Err(bad(
+            &given,
+            format!("the file name is {} bytes long; at most {FILE_NAME_MAX} are allowed", name.len()),
+        ));
+    }
+    match super::safe_fs::entry(&resolved) {
+        Some((kind, false)) => Err(bad(
+            &given,
+            format!(
+                "is {kind}; in a folder it manages domegen writes only regular files and never through a link: remove it, or choose another --out-dir"
+            ),
+        )),
+        _ => Ok(Target { given, resolved }),
+    }
 }
 
 /// An identity for duplicate detection: the canonical folder and the file name, plus
@@ -211,12 +213,35 @@ pub fn parent_dir(path: &Path) -> PathBuf {
     }
 }
 
+/// The largest commit journal domegen writes, bytes (a sequence of 100 000 frames).
+pub const JOURNAL_MAX_BYTES: u64 = 64 << 20;
+
+/// One entry of a commit's journal: a file name in the journal's folder and the name of
+/// its backup (None: the file did not exist before the commit).
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct JournalEntry {
+    /// The target's file name.
+    pub target: String,
+    /// Its backup's file name, when it was replaced or removed.
+    pub backup: Option<String>,
+}
+
+/// The entries of a journal's text (none if it does not parse).
+pub fn parse_journal(text: &[u8]) -> Vec<JournalEntry> {
+    serde_json::from_slice(text).unwrap_or_default()
+}
+
+fn file_name_of(path: &Path) -> Option<String> {
+    path.file_name().and_then(|n| n.to_str()).map(String::from)
+}
+
 /// A file written to a temporary name beside its target, not yet in place.
 /// Dropping it without committing deletes it.
 #[derive(Debug)]
 pub struct StagedFile {
-    temp: tempfile::NamedTempFile,
+    temp: tempfile::TempPath,
     target: Target,
+    _registered: super::interrupt::Registered,
 }
 
 impl StagedFile {
@@ -224,37 +249,49 @@ impl StagedFile {
     /// `durable`; the rename is atomic either way, so an interrupted process never
     /// leaves a partial file, only a power loss could lose an un-synced one).
     pub fn write(target: &Target, bytes: &[u8], durable: bool) -> Result<Self, Error> {
-        let io = |context: String| move |source| Error::Io { context, source };
         let dir = parent_dir(&target.resolved);
-        let mut temp = tempfile::Builder::new()
-            .prefix(TEMP_PREFIX)
-            .suffix(TEMP_SUFFIX)
-            .tempfile_in(&dir)
-            .map_err(io(format!(
-                "creating a temporary file in {}",
-                dir.display()
-            )))?;
+        let writing = |source| Error::Io {
+            context: format!("writing {}", target.given.display()),
+            source,
+        };
+        let (mut temp, registered) = super::interrupt::register_temp(|| {
+            let t = tempfile::Builder::new()
+                .prefix(TEMP_PREFIX)
+                .suffix(TEMP_SUFFIX)
+                .tempfile_in(&dir)?;
+            let p = t.path().to_path_buf();
+            Ok((t, p))
+        })
+        .map_err(|source| Error::Io {
+            context: format!(
+                "creating a temporary file for {} in its folder",
+                target.given.display()
+            ),
+            source,
+        })?;
         temp.write_all(bytes)
-            .and_then(|_| {
-                if durable {
-                    temp.as_file().sync_all()
-                } else {
-                    Ok(())
-                }
-            })
-            .map_err(io(format!("writing {}", temp.path().display())))?;
+            .and_then(|_| temp.flush())
+            .map_err(writing)?;
+        if durable {
+            temp.as_file().sync_all().map_err(writing)?;
+        }
         Ok(Self {
-            temp,
+            temp: temp.into_temp_path(),
             target: target.clone(),
+            _registered: registered,
         })
     }
 
     /// Reads the staged bytes back from disk.
     pub fn read_back(&self) -> Result<Vec<u8>, Error> {
-        std::fs::read(self.temp.path()).map_err(|source| Error::Io {
-            context: format!("reading back {}", self.temp.path().display()),
+        std::fs::read(&self.temp).map_err(|source| Error::Io {
+            context: format!("reading back what was written for {}", self.target.given.display()),
             source,
         })
+    }
+
+    fn sync(&self) -> std::io::Result<()> {
+        std::fs::File::open(&self.temp)?.sync_all()
     }
 }
 
@@ -262,6 +299,8 @@ impl StagedFile {
 #[derive(Debug, Default)]
 pub struct Transaction {
     staged: Vec<StagedFile>,
+    /// Files the commit removes (with a backup until it completes).
+    removed: Vec<Target>,
     durable: bool,
 }
 
@@ -270,6 +309,7 @@ impl Transaction {
     pub fn new() -> Self {
         Self {
             staged: Vec::new(),
+            removed: Vec::new(),
             durable: true,
         }
     }
@@ -278,8 +318,20 @@ impl Transaction {
     pub fn without_sync() -> Self {
         Self {
             staged: Vec::new(),
+            removed: Vec::new(),
             durable: false,
         }
+    }
+
+    /// Takes over the staged files and removals of `other` (committed with these).
+    pub fn absorb(&mut self, other: Transaction) {
+        self.staged.extend(other.staged);
+        self.removed.extend(other.removed);
+    }
+
+    /// Whether nothing is staged or removed.
+    pub fn is_empty(&self) -> bool {
+        self.staged.is_empty() && self.removed.is_empty()
     }
 
     /// Stages `bytes` for `target`, reads them back from disk and verifies what was
@@ -304,13 +356,13 @@ impl Transaction {
         };
         if self.durable {
             let (synced, checked) = std::thread::scope(|scope| {
-                let sync = scope.spawn(|| staged.temp.as_file().sync_all());
+                let sync = scope.spawn(|| staged.sync());
                 let checked = check();
                 (sync.join().expect("fsync does not panic"), checked)
             });
             checked?;
             synced.map_err(|source| Error::Io {
-                context: format!("writing {}", staged.temp.path().display()),
+                context: format!("writing {}", target.given.display()),
                 source,
             })?;
         } else {
@@ -320,12 +372,44 @@ impl Transaction {
         Ok(())
     }
 
-    /// Renames every staged file into place, all or none (see the module docs). New
-    /// files get the ordinary mode of a new file (0644 on Unix) rather than the
-    /// temporary file's 0600; a replaced file keeps its own mode.
+    /// Adds the removal of `target` (a regular file) to the commit: it is removed when
+    /// the commit completes and restored if the commit fails.
+    pub fn remove(&mut self, target: Target) {
+        self.removed.push(target);
+    }
+
+    /// Renames every staged file into place and removes the files given to
+    /// [`Transaction::remove`], all or none (see the module docs), holding the commit
+    /// lock of each folder this process holds ([`super::lock`]). New files get the
+    /// ordinary mode of a new file (0644 on Unix) rather than the temporary file's 0600;
+    /// a replaced file keeps its own mode.
     pub fn commit(self) -> Result<Vec<PathBuf>, Error> {
+        self.commit_holding(&[])
+    }
+
+    /// [`Transaction::commit`] by a caller that already holds the commit locks in
+    /// `held`.
+    pub fn commit_holding(
+        self,
+        held: &[&super::lock::CommitGuard<'_>],
+    ) -> Result<Vec<PathBuf>, Error> {
         let io = |context: String| move |source| Error::Io { context, source };
-        // Backups of the files being replaced, by hard link beside them.
+        // A signal waits until the commit is complete or undone.
+        let _no_signal = super::interrupt::commit_section();
+        let dirs: Vec<PathBuf> = self
+            .staged
+            .iter()
+            .map(|s| parent_dir(&s.target.resolved))
+            .chain(self.removed.iter().map(|t| parent_dir(&t.resolved)))
+            .collect();
+        let folders = super::lock::held_folders(&dirs, held);
+        let _guards = folders
+            .iter()
+            .map(|f| f.commit_guard())
+            .collect::<Result<Vec<_>, _>>()?;
+        // One rename is atomic on its own: no backup, no journal.
+        let several = self.staged.len() + self.removed.len() > 1;
+        // Backups of the files being replaced or removed, by hard link beside them.
         let mut backups: Vec<Option<tempfile::TempPath>> = Vec::new();
         for s in &self.staged {
             let target = &s.target.resolved;
@@ -336,34 +420,67 @@ impl Transaction {
                 let perms = mode
                     .clone()
                     .unwrap_or_else(|| std::fs::Permissions::from_mode(0o644));
-                std::fs::set_permissions(s.temp.path(), perms).map_err(io(format!(
-                    "setting permissions of {}",
-                    s.temp.path().display()
-                )))?;
+                std::fs::set_permissions(&s.temp, perms)
+                    .map_err(io(format!("setting permissions of {}", s.target.given.display())))?;
             }
-            backups.push(if mode.is_some() {
-                Some(backup_of(target)?)
+            backups.push(if mode.is_some() && several {
+                Some(backup_of(&s.target)?)
             } else {
                 None
             });
         }
+        let mut removed_backups = Vec::new();
+        for t in &self.removed {
+            removed_backups.push(backup_of(t)?);
+        }
+        // The journal: what the next run rolls back if this process dies mid-commit.
+        let journals = if !several {
+            Vec::new()
+        } else {
+            write_journals(
+            self.durable,
+            self.staged
+                .iter()
+                .zip(&backups)
+                .map(|(s, b)| (&s.target, b.as_ref()))
+                .chain(self.removed.iter().zip(removed_backups.iter().map(Some))),
+        )?
+        };
         let mut done: Vec<(PathBuf, Option<tempfile::TempPath>)> = Vec::new();
         let mut error = None;
         for (s, backup) in self.staged.into_iter().zip(backups) {
             let target = s.target.resolved.clone();
             match s.temp.persist(&target) {
-                Ok(_) => done.push((target, backup)),
+                Ok(()) => done.push((target, backup)),
                 Err(e) => {
                     error = Some(Error::Io {
-                        context: format!("renaming into {}", target.display()),
+                        context: format!("renaming into {}", s.target.given.display()),
                         source: e.error,
                     });
                     break;
                 }
             }
         }
+        let mut gone: Vec<(PathBuf, tempfile::TempPath)> = Vec::new();
+        if error.is_none() {
+            for (t, backup) in self.removed.iter().zip(removed_backups) {
+                match std::fs::remove_file(&t.resolved) {
+                    Ok(()) => gone.push((t.resolved.clone(), backup)),
+                    Err(source) => {
+                        error = Some(Error::Io {
+                            context: format!("removing {}", t.given.display()),
+                            source,
+                        });
+                        break;
+                    }
+                }
+            }
+        }
         if let Some(e) = error {
-            // Undo: restore replaced files from their backups, remove new ones.
+            // Undo: restore replaced and removed files from their backups, remove new ones.
+            for (target, backup) in gone {
+                let _ = backup.persist(&target);
+            }
             for (target, backup) in done {
                 match backup {
                     Some(b) => {
@@ -374,22 +491,82 @@ impl Transaction {
                     }
                 }
             }
+            for j in journals {
+                let _ = std::fs::remove_file(j);
+            }
             return Err(e);
+        }
+        // The commit point: without its journals, the backups are stale and go.
+        for j in journals {
+            let _ = std::fs::remove_file(j);
         }
         Ok(done.into_iter().map(|(t, _)| t).collect())
     }
 }
 
+/// Writes one journal per folder listing each target and its backup, synced to disk.
+fn write_journals<'a>(
+    durable: bool,
+    entries: impl Iterator<Item = (&'a Target, Option<&'a tempfile::TempPath>)>,
+) -> Result<Vec<PathBuf>, Error> {
+    let mut per_dir: Vec<(PathBuf, Vec<JournalEntry>)> = Vec::new();
+    for (t, backup) in entries {
+        let dir = parent_dir(&t.resolved);
+        let (Some(target), backup) = (
+            file_name_of(&t.resolved),
+            backup.map(|b| file_name_of(b)),
+        ) else {
+            continue;
+        };
+        let entry = JournalEntry {
+            target,
+            backup: backup.flatten(),
+        };
+        match per_dir.iter_mut().find(|(d, _)| *d == dir) {
+            Some((_, v)) => v.push(entry),
+            None => per_dir.push((dir, vec![entry])),
+        }
+    }
+    let mut written = Vec::new();
+    for (dir, list) in per_dir {
+        let text = serde_json::to_vec(&list).expect("journal entries serialise");
+        let made = tempfile::Builder::new()
+            .prefix(TEMP_PREFIX)
+            .suffix(super::lock::JOURNAL_SUFFIX)
+            .tempfile_in(&dir)
+            .and_then(|mut f| {
+                f.write_all(&text)?;
+                if durable {
+                    f.as_file().sync_all()?;
+                }
+                f.into_temp_path().keep().map_err(|e| e.error)
+            });
+        match made {
+            Ok(p) => written.push(p),
+            Err(source) => {
+                for j in written {
+                    let _ = std::fs::remove_file(j);
+                }
+                return Err(Error::Io {
+                    context: format!("writing the commit journal in {}", dir.display()),
+                    source,
+                });
+            }
+        }
+    }
+    Ok(written)
+}
+
 /// A hard link to `target` under a temporary name in its folder, removed on drop.
-fn backup_of(target: &Path) -> Result<tempfile::TempPath, Error> {
-    let dir = parent_dir(target);
+fn backup_of(target: &Target) -> Result<tempfile::TempPath, Error> {
+    let dir = parent_dir(&target.resolved);
     let name = tempfile::Builder::new()
         .prefix(TEMP_PREFIX)
         .suffix(".bak")
-        .make_in(&dir, |p| std::fs::hard_link(target, p));
+        .make_in(&dir, |p| std::fs::hard_link(&target.resolved, p));
     name.map(|f| f.into_temp_path())
         .map_err(|source| Error::Io {
-            context: format!("backing up {} before replacing it", target.display()),
+            context: format!("backing up {} before replacing it", target.given.display()),
             source,
         })
 }

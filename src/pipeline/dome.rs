@@ -342,7 +342,7 @@ fn lock_folders(targets: &[Target]) -> Result<Vec<lock::FolderLock>, Error> {
         .iter()
         .map(|t| stage::parent_dir(&t.resolved))
         .collect();
-    lock::acquire_all(&dirs, lock::Mode::Shared)
+    lock::acquire_all(&dirs)
 }
 
 /// The preview chart of what a baked dome's file shows.

@@ -11,6 +11,7 @@ mod dome_geometry;
 mod hdr;
 mod hostile;
 mod max_error;
+mod planted;
 mod sun;
 mod terrain;
 mod terrain_cli;

@@ -207,6 +207,7 @@ pub fn write_animation(
         .into());
     }
     let target = stage::plan(&[options.path.as_path()])?.remove(0);
+    let _lock = crate::export::lock::acquire_all(&[stage::parent_dir(&target.resolved)])?;
     let frames = keyframe_frames(sequence, model, options.night)?;
     let mesh = &*super::mesh_on(settings, chosen);
     let pool = super::pool(options.threads)?;

@@ -2,6 +2,8 @@
 //! holds this sequence (or `--overwrite`), and the manifest.
 
 use super::*;
+use crate::export::lock::Folder;
+use crate::export::safe_fs;
 
 /// SHA-256 of `bytes` as lowercase hex.
 pub fn sha256_hex(bytes: &[u8]) -> String {
@@ -27,24 +29,55 @@ pub fn bin_chunk(glb: &[u8]) -> Option<&[u8]> {
 /// frame can be verified without a manifest (merged shards, a killed first run).
 pub const BIN_HASH_KEY: &str = "bin_sha256";
 
-/// Whether `path` holds a complete dome of this frame: it parses as glTF, its mesh
+/// The most bytes a frame of `settings` on a mesh of `vertices` can take: the mesh
+/// (positions, normals, texture coordinates, colours and indices are under 100 bytes a
+/// vertex), the texture (an 8-bit PNG or an HDR image under 20 bytes a texel), the
+/// disc and the JSON. A file under a frame's name that is larger is not a frame.
+pub fn max_frame_bytes(settings: &DomeSettings, vertices: usize) -> u64 {
+    let texels = settings
+        .texture
+        .map_or(0, |t| t.width() as u64 * t.height() as u64);
+    (vertices as u64)
+        .saturating_mul(160)
+        .saturating_add(texels.saturating_mul(20))
+        .saturating_add(16 << 20)
+}
+
+/// The most bytes a manifest of `frames` frames can take (each entry is under 1 KiB).
+pub fn max_manifest_bytes(frames: usize) -> u64 {
+    (frames as u64).saturating_mul(2048).saturating_add(1 << 20)
+}
+
+/// Reads a file of a sequence folder: a regular file of at most `max` bytes, never
+/// through a link, never blocking; anything else is refused naming it.
+pub(super) fn read_in_folder(
+    folder: &Folder,
+    name: &str,
+    max: u64,
+) -> Result<Option<Vec<u8>>, Error> {
+    safe_fs::read_bounded(&folder.at(name), max).map_err(|why| Error::OutputPath {
+        path: folder.shown_at(name),
+        why: format!("{why}; domegen leaves it untouched: remove it, or choose another --out-dir"),
+    })
+}
+
+/// Whether `bytes` hold a complete dome of this frame: it parses as glTF, its mesh
 /// extras equal `extras` exactly (apart from the `hdr` entry an HDR bake adds and the
 /// [`BIN_HASH_KEY`]), its POSITION count is the mesh's, the SHA-256 of its BIN chunk is
 /// the one it records, and, when an earlier manifest recorded the file's SHA-256
 /// (`recorded`), the file's hash is that one. Needs no bake. Returns the file's
 /// SHA-256 when valid.
 pub(super) fn is_valid_frame(
-    path: &Path,
+    bytes: &[u8],
     extras: &serde_json::Map<String, serde_json::Value>,
     vertices: usize,
     recorded: Option<&str>,
 ) -> Option<String> {
-    let bytes = std::fs::read(path).ok()?;
-    let file_hash = sha256_hex(&bytes);
+    let file_hash = sha256_hex(bytes);
     if recorded.is_some_and(|r| r != file_hash) {
         return None;
     }
-    let doc = gltf::Gltf::from_slice(&bytes).ok()?;
+    let doc = gltf::Gltf::from_slice(bytes).ok()?;
     let mesh = doc.meshes().next()?;
     let mut found: serde_json::Value = mesh
         .extras()
@@ -54,7 +87,7 @@ pub(super) fn is_valid_frame(
     o.remove("hdr");
     o.remove("sun_disc");
     let bin_hash = o.remove(BIN_HASH_KEY)?;
-    if bin_hash.as_str() != Some(sha256_hex(bin_chunk(&bytes)?).as_str()) {
+    if bin_hash.as_str() != Some(sha256_hex(bin_chunk(bytes)?).as_str()) {
         return None;
     }
     let count = mesh
@@ -64,6 +97,32 @@ pub(super) fn is_valid_frame(
         .map(|a| a.count());
     (found == serde_json::Value::Object(extras.clone()) && count == Some(vertices))
         .then_some(file_hash)
+}
+
+/// Whether `bytes` are a frame domegen wrote as the manifest recorded it: the file's
+/// SHA-256 is `recorded`, it parses as glTF written by domegen, and its BIN chunk has
+/// the hash its extras record.
+pub(super) fn is_recorded_frame(bytes: &[u8], recorded: &str) -> bool {
+    if sha256_hex(bytes) != recorded {
+        return false;
+    }
+    let Ok(doc) = gltf::Gltf::from_slice(bytes) else {
+        return false;
+    };
+    let ours = doc
+        .document
+        .as_json()
+        .asset
+        .generator
+        .as_deref()
+        .is_some_and(|g| g.starts_with("domegen"));
+    let bin = doc
+        .meshes()
+        .next()
+        .and_then(|m| m.extras().as_ref().map(|r| r.get().to_string()))
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v[BIN_HASH_KEY].as_str().map(String::from));
+    ours && bin.is_some_and(|b| Some(b.as_str()) == bin_chunk(bytes).map(sha256_hex).as_deref())
 }
 
 /// Whether `name` is one of domegen's frame files: `frame-` + at least 4 digits + `.glb`.
@@ -85,37 +144,75 @@ pub(super) fn identity(manifest: &serde_json::Value) -> serde_json::Value {
     m
 }
 
+/// What a sequence folder holds, as [`check_folder`] found it.
+#[derive(Debug, Default)]
+pub(super) struct FolderState {
+    /// SHA-256 per file recorded by an earlier manifest of this sequence.
+    pub recorded: std::collections::HashMap<String, String>,
+    /// With `overwrite` over a different sequence: that sequence's frames as its
+    /// manifest lists them (file name, SHA-256), and the largest frame it could hold.
+    pub replacing: Option<(Vec<(String, String)>, u64)>,
+}
+
+/// The largest frame the manifest `m` describes (from its dome section).
+fn max_frame_of_manifest(m: &serde_json::Value) -> Option<u64> {
+    let d = &m["dome"];
+    let segments = d["segments"].as_u64()?;
+    let rings = d["rings"].as_u64()?;
+    let texels = d["texture"]
+        .as_str()
+        .and_then(|t| t.split_once('x'))
+        .and_then(|(w, h)| Some(w.parse::<u64>().ok()? * h.parse::<u64>().ok()?))
+        .unwrap_or(0);
+    Some(
+        (segments + 1)
+            .saturating_mul(rings + 1)
+            .saturating_mul(160)
+            .saturating_add(texels.saturating_mul(20))
+            .saturating_add(16 << 20),
+    )
+}
+
 /// Checks the folder holds this sequence or nothing (else refuses unless `overwrite`),
-/// and returns the SHA-256 per file recorded by the earlier manifest.
+/// and returns what an earlier manifest recorded.
 pub(super) fn check_folder(
+    folder: &Folder,
     sequence: &Sequence,
     new_identity: &serde_json::Value,
     options: &RunOptions,
-) -> Result<std::collections::HashMap<String, String>, Error> {
-    let dir = &options.out_dir;
-    let refuse = |why: String| {
-        Error::OutputPath {
-        path: dir.clone(),
+    new_max_frame: u64,
+) -> Result<FolderState, Error> {
+    let dir = folder.shown();
+    let refuse = |why: String| Error::OutputPath {
+        path: dir.to_path_buf(),
         why: format!(
             "{why}; give --overwrite to replace that sequence (its frames are removed), or another --out-dir"
         ),
-    }
     };
-    let mut hashes = std::collections::HashMap::new();
-    let manifest_path = dir.join("manifest.json");
-    if manifest_path.exists() {
-        let old: Option<serde_json::Value> = std::fs::read(&manifest_path)
-            .ok()
-            .and_then(|b| serde_json::from_slice(&b).ok());
+    let mut state = FolderState::default();
+    let max = max_manifest_bytes(sequence.frames().len().max(FRAMES_MAX));
+    if let Some(bytes) = read_in_folder(folder, "manifest.json", max)? {
+        let old: Option<serde_json::Value> = serde_json::from_slice(&bytes).ok();
         match old {
             Some(old) if identity(&old) == *new_identity => {
                 for f in old["frames"].as_array().into_iter().flatten() {
                     if let (Some(file), Some(h)) = (f["file"].as_str(), f["sha256"].as_str()) {
-                        hashes.insert(file.to_string(), h.to_string());
+                        state.recorded.insert(file.to_string(), h.to_string());
                     }
                 }
             }
-            _ if options.overwrite => {}
+            Some(old) if options.overwrite => {
+                let frames = old["frames"]
+                    .as_array()
+                    .into_iter()
+                    .flatten()
+                    .filter_map(|f| Some((f["file"].as_str()?.to_string(), f["sha256"].as_str()?.to_string())))
+                    .filter(|(name, _)| is_frame_name(name))
+                    .collect();
+                let max = max_frame_of_manifest(&old).unwrap_or(new_max_frame).max(new_max_frame);
+                state.replacing = Some((frames, max));
+            }
+            None if options.overwrite => state.replacing = Some((Vec::new(), new_max_frame)),
             Some(_) => {
                 return Err(refuse(
                     "holds manifest.json of a different sequence (other place, times or dome)"
@@ -135,16 +232,18 @@ pub(super) fn check_folder(
             .iter()
             .map(|f| sequence.file_name(f))
             .collect();
-        for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        for e in std::fs::read_dir(folder.base()).into_iter().flatten().flatten() {
             let name = e.file_name().to_string_lossy().into_owned();
             if is_frame_name(&name) && !ours.contains(&name) {
-                return Err(refuse(format!(
-                    "holds {name}, a frame of a different sequence"
-                )));
+                let what = match safe_fs::entry(&folder.at(&name)) {
+                    Some((_, true)) | None => "a frame of a different sequence".to_string(),
+                    Some((kind, false)) => format!("{kind} named like a frame of a different sequence"),
+                };
+                return Err(refuse(format!("holds {name}, {what}")));
             }
         }
     }
-    Ok(hashes)
+    Ok(state)
 }
 
 /// The manifest: the sequence's inputs and, per frame, file, times, sun and status.

@@ -41,7 +41,7 @@ use crate::sky::{sun_from_degrees, Model, SkyModel};
 use crate::solar::{self, Observer, UtcDateTime};
 use crate::sun::SkySun;
 use rayon::prelude::*;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 pub mod animate;
@@ -120,6 +120,9 @@ pub struct Summary {
     pub manifest: PathBuf,
     /// With `--max-error`, the mesh chosen for every frame.
     pub max_error: Option<ChosenMesh>,
+    /// Files named like frames that `--overwrite` left in place because they are not
+    /// frames of the sequence the folder held.
+    pub left: Vec<PathBuf>,
 }
 
 impl Summary {
@@ -288,6 +291,16 @@ pub(super) fn mesh_on<'a>(
     }
 }
 
+/// The sequence identity a folder's lock records: the SHA-256 of the manifest without
+/// its frames, and the shard count.
+fn lock_identity(identity: &serde_json::Value, shard: Shard) -> String {
+    let text = serde_json::to_string(identity).expect("JSON values serialise");
+    format!("{}/{}", sha256_hex(text.as_bytes()), shard.parts().1)
+}
+
+/// What rendering one frame gave.
+type Rendered = (FrameStatus, Option<String>, Option<Transaction>);
+
 fn run_with(
     sequence: &Sequence,
     model: &Model,
@@ -297,16 +310,6 @@ fn run_with(
 ) -> Result<Summary, Error> {
     let started = Instant::now();
     settings.check()?;
-    if !options.out_dir.is_dir() {
-        return Err(Error::OutputPath {
-            path: options.out_dir.clone(),
-            why: "is not an existing folder".into(),
-        });
-    }
-    let manifest_path = options.out_dir.join("manifest.json");
-    let manifest_target = stage::check_output_path(&manifest_path)?;
-    // One run per folder; stale temporary files of killed runs are swept here.
-    let _lock = FolderLock::acquire(&options.out_dir, Mode::Exclusive)?;
     let suns: Vec<solar::SolarPosition> = sequence
         .frames()
         .iter()
@@ -329,9 +332,48 @@ fn run_with(
         m
     };
     let new_identity = identity(&manifest_of(&[], &[]));
-    let recorded = check_folder(sequence, &new_identity, options)?;
-
+    // The folder, held through its handle; the shards of this sequence share it, and
+    // stale temporary files of killed runs are recovered and swept here.
+    let lock = FolderLock::acquire(
+        &options.out_dir,
+        Mode::Sequence {
+            identity: lock_identity(&new_identity, options.shard),
+            shard: options.shard.parts(),
+        },
+    )?;
+    let folder = lock.folder();
+    // Every name the sequence writes is a regular file or nothing, before any work.
+    let manifest_target = stage::check_managed_path(folder, "manifest.json")?;
+    let names: Vec<String> = sequence.frames().iter().map(|f| sequence.file_name(f)).collect();
+    let frame_targets = names
+        .iter()
+        .map(|n| stage::check_managed_path(folder, n))
+        .collect::<Result<Vec<_>, _>>()?;
     let mesh = &*mesh_on(settings, chosen);
+    let max_frame = max_frame_bytes(settings, mesh.vertex_count());
+    let state = check_folder(folder, sequence, &new_identity, options, max_frame)?;
+    // Over a different sequence (--overwrite), an existing file under a frame's name
+    // is replaced only if it is a frame of that sequence as its manifest recorded it.
+    if let Some((old, old_max)) = &state.replacing {
+        for (f, name) in sequence.frames().iter().zip(&names) {
+            if !options.shard.owns(f.index) {
+                continue;
+            }
+            let Some(bytes) = read_in_folder(folder, name, *old_max)? else {
+                continue;
+            };
+            let listed = old.iter().find(|(n, _)| n == name);
+            if !listed.is_some_and(|(_, h)| is_recorded_frame(&bytes, h)) {
+                return Err(Error::OutputPath {
+                    path: folder.shown_at(name),
+                    why: "is not a frame of the sequence this folder holds (its manifest does not list it, or its content differs), so --overwrite does not replace it: move it away, or choose another --out-dir".into(),
+                });
+            }
+        }
+    }
+    let staging = state.replacing.is_some();
+    let recorded = &state.recorded;
+
     let bar = if options.progress && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         let owned = sequence
             .frames()
@@ -350,74 +392,49 @@ fn run_with(
         indicatif::ProgressBar::hidden()
     };
 
-    type Rendered = (FrameStatus, Option<String>);
     let render = |frame: &FrameTime| -> Result<Rendered, Error> {
         let sun = &suns[frame.index];
-        let name = sequence.file_name(frame);
-        let path = options.out_dir.join(&name);
+        let name = &names[frame.index];
         let sky: Box<dyn SkyModel> = match sky_or_night(model, sun, options.night)? {
             Some(sky) => sky,
             None if model.kind().domain().sun_zenith.max > std::f64::consts::FRAC_PI_2 => {
-                return Ok((FrameStatus::Night, None))
+                return Ok((FrameStatus::Night, None, None))
             }
-            None => return Ok((FrameStatus::BelowHorizon, None)),
+            None => return Ok((FrameStatus::BelowHorizon, None, None)),
         };
         if !options.shard.owns(frame.index) {
-            return Ok((FrameStatus::Missing, None)); // settled by the scan below
+            return Ok((FrameStatus::Missing, None, None)); // settled by the scan below
         }
         let mut extras = extras_of(frame, sun, sky.as_ref());
-        if options.resume {
-            let old = recorded.get(&name).map(String::as_str);
-            if let Some(h) = is_valid_frame(&path, &extras, mesh.vertex_count(), old) {
-                bar.inc(1);
-                return Ok((FrameStatus::Present, Some(h)));
+        if options.resume && !staging {
+            let old = recorded.get(name).map(String::as_str);
+            if let Some(bytes) = read_in_folder(folder, name, max_frame)? {
+                if let Some(h) = is_valid_frame(&bytes, &extras, mesh.vertex_count(), old) {
+                    bar.inc(1);
+                    return Ok((FrameStatus::Present, Some(h), None));
+                }
             }
         }
-        let sun = if options.sun_disc || options.sun_light {
-            SkySun::of(sky.as_ref())?
-        } else {
-            None
+        let target = &frame_targets[frame.index];
+        // Verified in memory as it is encoded; the read-back must be those bytes.
+        let bytes = encode_frame(sky.as_ref(), mesh, settings, options, &mut extras, target)?;
+        let content_check = |read: &[u8]| -> Result<(), String> {
+            if read == bytes.as_slice() {
+                Ok(())
+            } else {
+                Err("the frame reads back differently from what was verified".into())
+            }
         };
-        let overlay = match (&sun, options.sun_disc) {
-            (Some(s), true) => Some(DiscOverlay::new(s)),
-            _ => None,
-        };
-        let baked = generate::bake_with_disc(sky.as_ref(), mesh, settings, overlay.as_ref())?;
-        if let Some(hdr) = generate::hdr_extras(&baked) {
-            extras.insert("hdr".into(), hdr);
-        }
-        if let (Some(s), true) = (&sun, options.sun_disc) {
-            extras.insert("sun_disc".into(), generate::disc_extras(s));
-        }
-        let light = match (&sun, options.sun_light) {
-            (Some(s), true) => Some(generate::SunLightNode::from_sun(sky.as_ref(), s)),
-            _ => None,
-        };
-        let disc_node = match (&sun, options.sun_disc, &baked.colours) {
-            (Some(s), true, Some(_)) => Some(generate::BakedDisc::new(sky.as_ref(), s, settings)),
-            _ => None,
-        };
-        // The BIN chunk does not depend on the extras: build it once, hash it, record
-        // the hash in the extras, then pack the file.
-        let mut encoded = {
-            let mut content = generate::content(mesh, &baked, settings, &extras);
-            content.sun_light = light.as_ref().map(|l| l.content());
-            content.sun_disc = disc_node.as_ref().map(|d| d.content());
-            glb::encode_parts(&content).map_err(Error::Encode)?
-        };
-        extras.insert(BIN_HASH_KEY.into(), sha256_hex(encoded.bin()).into());
-        encoded.set_mesh_extras(&extras).map_err(Error::Encode)?;
-        let bytes = encoded.to_glb().map_err(Error::Encode)?;
-        let mut content = generate::content(mesh, &baked, settings, &extras);
-        content.sun_light = light.as_ref().map(|l| l.content());
-        content.sun_disc = disc_node.as_ref().map(|d| d.content());
-        // The same checks as every output: devices, FIFOs, symlinks, names.
-        let target = stage::plan(&[path.as_path()])?.remove(0);
         let mut tx = Transaction::without_sync();
-        tx.stage(&target, &bytes, |read| glb::verify(read, &content))?;
-        tx.commit()?;
+        tx.stage(target, &bytes, content_check)?;
+        let hash = sha256_hex(&bytes);
         bar.inc(1);
-        Ok((FrameStatus::Written, Some(sha256_hex(&bytes))))
+        if staging {
+            // Committed with the manifest, so a failed run leaves the old sequence.
+            return Ok((FrameStatus::Written, Some(hash), Some(tx)));
+        }
+        tx.commit()?;
+        Ok((FrameStatus::Written, Some(hash), None))
     };
     let rendered: Vec<Rendered> = pool.install(|| {
         sequence
@@ -427,9 +444,20 @@ fn run_with(
             .collect::<Result<Vec<_>, Error>>()
     })?;
     bar.finish_and_clear();
-    let (mut statuses, mut hashes): (Vec<FrameStatus>, Vec<Option<String>>) =
-        rendered.into_iter().unzip();
+    let mut statuses = Vec::with_capacity(rendered.len());
+    let mut hashes = Vec::with_capacity(rendered.len());
+    let mut tx = Transaction::new();
+    for (status, hash, staged) in rendered {
+        statuses.push(status);
+        hashes.push(hash);
+        if let Some(staged) = staged {
+            tx.absorb(staged);
+        }
+    }
 
+    // From here to the manifest's commit, no other shard commits into the folder, so
+    // the last shard to finish sees every frame.
+    let guard = lock.commit_guard()?;
     // Frames of other shards: present if a valid file is there already.
     for ((frame, status), hash) in sequence
         .frames()
@@ -437,45 +465,54 @@ fn run_with(
         .zip(statuses.iter_mut())
         .zip(hashes.iter_mut())
     {
-        if *status == FrameStatus::Missing {
-            let name = sequence.file_name(frame);
-            let path = options.out_dir.join(&name);
-            if path.exists() {
-                let sun = &suns[frame.index];
-                let sky: Box<dyn SkyModel> = match frame_sky(model, sun)? {
-                    Some(sky) => sky,
-                    None => Box::new(night_sky(model, sun)),
-                };
-                let extras = extras_of(frame, sun, sky.as_ref());
-                let old = recorded.get(&name).map(String::as_str);
-                if let Some(h) = is_valid_frame(&path, &extras, mesh.vertex_count(), old) {
-                    *status = FrameStatus::Present;
-                    *hash = Some(h);
-                }
-            }
+        if *status != FrameStatus::Missing {
+            continue;
+        }
+        let name = &names[frame.index];
+        let Some(bytes) = read_in_folder(folder, name, max_frame)? else {
+            continue;
+        };
+        let sun = &suns[frame.index];
+        let sky: Box<dyn SkyModel> = match frame_sky(model, sun)? {
+            Some(sky) => sky,
+            None => Box::new(night_sky(model, sun)),
+        };
+        let extras = extras_of(frame, sun, sky.as_ref());
+        let old = recorded.get(name).map(String::as_str);
+        if let Some(h) = is_valid_frame(&bytes, &extras, mesh.vertex_count(), old) {
+            *status = FrameStatus::Present;
+            *hash = Some(h);
         }
     }
-    if options.overwrite {
-        // Only domegen's frame pattern, and only frames not part of the new sequence.
-        let keep: std::collections::HashSet<String> = sequence
-            .frames()
+    // Over a different sequence: its frames that this one does not replace go with
+    // the commit, each only if it is still the file its manifest recorded.
+    let mut left = Vec::new();
+    if let Some((old, old_max)) = &state.replacing {
+        let keep: std::collections::HashSet<&String> = names
             .iter()
             .zip(&statuses)
             .filter(|(_, s)| matches!(s, FrameStatus::Written | FrameStatus::Present))
-            .map(|(f, _)| sequence.file_name(f))
+            .map(|(n, _)| n)
             .collect();
-        for e in std::fs::read_dir(&options.out_dir)
-            .into_iter()
-            .flatten()
-            .flatten()
-        {
+        for (name, h) in old {
+            if keep.contains(name) {
+                continue;
+            }
+            match read_in_folder(folder, name, *old_max) {
+                Ok(Some(bytes)) if is_recorded_frame(&bytes, h) => {
+                    tx.remove(stage::check_managed_path(folder, name)?)
+                }
+                Ok(None) => {}
+                _ => left.push(folder.shown_at(name)),
+            }
+        }
+        for e in std::fs::read_dir(folder.base()).into_iter().flatten().flatten() {
             let name = e.file_name().to_string_lossy().into_owned();
-            let regular = e.file_type().map(|t| t.is_file()).unwrap_or(false);
-            if regular && is_frame_name(&name) && !keep.contains(&name) {
-                std::fs::remove_file(e.path()).map_err(|source| Error::Io {
-                    context: format!("removing the old frame {}", e.path().display()),
-                    source,
-                })?;
+            if is_frame_name(&name)
+                && !keep.contains(&name)
+                && !old.iter().any(|(n, _)| *n == name)
+            {
+                left.push(folder.shown_at(&name));
             }
         }
     }
@@ -487,7 +524,6 @@ fn run_with(
         }
     }
     let text = serde_json::to_string_pretty(&manifest).expect("JSON values serialise");
-    let mut tx = Transaction::new();
     tx.stage(
         &manifest_target,
         text.as_bytes(),
@@ -497,11 +533,70 @@ fn run_with(
             Err(e) => Err(format!("the manifest does not parse: {e}")),
         },
     )?;
-    tx.commit()?;
+    tx.commit_holding(&[&guard])?;
+    drop(guard);
+    left.sort();
+    left.dedup();
     Ok(Summary {
         statuses,
         elapsed: started.elapsed(),
-        manifest: manifest_path,
+        manifest: options.out_dir.join("manifest.json"),
         max_error: chosen.map(SequenceMesh::chosen),
+        left,
     })
+}
+
+/// One frame's file: the dome of `sky` on `mesh` with the disc and light `options`
+/// ask for, its BIN chunk's SHA-256 recorded in `extras`.
+fn encode_frame(
+    sky: &dyn SkyModel,
+    mesh: &DomeMesh,
+    settings: &DomeSettings,
+    options: &RunOptions,
+    extras: &mut serde_json::Map<String, serde_json::Value>,
+    target: &stage::Target,
+) -> Result<Vec<u8>, Error> {
+    let sun = if options.sun_disc || options.sun_light {
+        SkySun::of(sky)?
+    } else {
+        None
+    };
+    let overlay = match (&sun, options.sun_disc) {
+        (Some(s), true) => Some(DiscOverlay::new(s)),
+        _ => None,
+    };
+    let baked = generate::bake_with_disc(sky, mesh, settings, overlay.as_ref())?;
+    if let Some(hdr) = generate::hdr_extras(&baked) {
+        extras.insert("hdr".into(), hdr);
+    }
+    if let (Some(s), true) = (&sun, options.sun_disc) {
+        extras.insert("sun_disc".into(), generate::disc_extras(s));
+    }
+    let light = match (&sun, options.sun_light) {
+        (Some(s), true) => Some(generate::SunLightNode::from_sun(sky, s)),
+        _ => None,
+    };
+    let disc_node = match (&sun, options.sun_disc, &baked.colours) {
+        (Some(s), true, Some(_)) => Some(generate::BakedDisc::new(sky, s, settings)),
+        _ => None,
+    };
+    // The BIN chunk does not depend on the extras: build it once, hash it, record the
+    // hash in the extras, then pack the file.
+    let mut encoded = {
+        let mut content = generate::content(mesh, &baked, settings, extras);
+        content.sun_light = light.as_ref().map(|l| l.content());
+        content.sun_disc = disc_node.as_ref().map(|d| d.content());
+        glb::encode_parts(&content).map_err(Error::Encode)?
+    };
+    extras.insert(BIN_HASH_KEY.into(), sha256_hex(encoded.bin()).into());
+    encoded.set_mesh_extras(extras).map_err(Error::Encode)?;
+    let bytes = encoded.to_glb().map_err(Error::Encode)?;
+    let mut content = generate::content(mesh, &baked, settings, extras);
+    content.sun_light = light.as_ref().map(|l| l.content());
+    content.sun_disc = disc_node.as_ref().map(|d| d.content());
+    glb::verify(&bytes, &content).map_err(|why| Error::Verification {
+        path: target.given.clone(),
+        why,
+    })?;
+    Ok(bytes)
 }

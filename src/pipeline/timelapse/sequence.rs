@@ -209,4 +209,9 @@ impl Shard {
     pub fn owns(&self, index: usize) -> bool {
         index % self.n == self.k - 1
     }
+
+    /// K and N, counted from 1.
+    pub fn parts(&self) -> (usize, usize) {
+        (self.k, self.n)
+    }
 }
