@@ -169,7 +169,8 @@ fn check_animate_outside_frames(
     animate: &std::path::Path,
     out_dir: &std::path::Path,
 ) -> Result<(), String> {
-    let canonical = |p: &std::path::Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+    let canonical =
+        |p: &std::path::Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
     let parent = domegen::export::stage::parent_dir(animate);
     let name = animate
         .file_name()

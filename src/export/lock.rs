@@ -60,8 +60,7 @@ pub fn shard_lock_name(k: usize, n: usize) -> String {
 
 /// Whether `name` is one of domegen's lock files.
 pub fn is_lock_name(name: &str) -> bool {
-    name == LOCK_NAME
-        || (name.starts_with(super::stage::TEMP_PREFIX) && name.ends_with(".lock"))
+    name == LOCK_NAME || (name.starts_with(super::stage::TEMP_PREFIX) && name.ends_with(".lock"))
 }
 
 fn io(context: String) -> impl FnOnce(std::io::Error) -> Error {
@@ -142,7 +141,8 @@ impl Folder {
                 "the folder is not writable (permissions or a read-only file system)",
             ));
         }
-        let handle = File::open(dir).map_err(io(format!("opening the folder {}", dir.display())))?;
+        let handle =
+            File::open(dir).map_err(io(format!("opening the folder {}", dir.display())))?;
         let id = dev_ino(
             &handle
                 .metadata()
@@ -231,7 +231,11 @@ impl LockFile {
         let path = folder.at(name);
         let shown = folder.shown_at(name);
         let mut options = OpenOptions::new();
-        options.read(true).write(true).create(create).truncate(false);
+        options
+            .read(true)
+            .write(true)
+            .create(create)
+            .truncate(false);
         #[cfg(unix)]
         {
             use std::os::unix::fs::OpenOptionsExt;
@@ -271,7 +275,10 @@ impl LockFile {
         if !meta.is_file() {
             return Err(refuse(
                 &shown,
-                format!("is {}; domegen's lock file must be a regular file: remove it", kind_of(&meta)),
+                format!(
+                    "is {}; domegen's lock file must be a regular file: remove it",
+                    kind_of(&meta)
+                ),
             ));
         }
         #[cfg(unix)]
@@ -422,7 +429,11 @@ fn busy(folder: &Folder, name: &str) -> Result<Option<Vec<u32>>, Error> {
 /// The PIDs of the runs holding any shard of the folder's sequence.
 fn shard_holders(folder: &Folder) -> Vec<u32> {
     let mut pids = Vec::new();
-    for e in std::fs::read_dir(folder.base()).into_iter().flatten().flatten() {
+    for e in std::fs::read_dir(folder.base())
+        .into_iter()
+        .flatten()
+        .flatten()
+    {
         let name = e.file_name().to_string_lossy().into_owned();
         if name.starts_with(".domegen-shard-") && name.ends_with(".lock") {
             if let Ok(Some(found)) = busy(folder, &name) {
@@ -441,7 +452,10 @@ fn holders_text(pids: &[u32]) -> String {
         [p] => format!("domegen process {p}"),
         _ => format!(
             "domegen processes {}",
-            pids.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", ")
+            pids.iter()
+                .map(|p| p.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
     }
 }
@@ -534,7 +548,8 @@ impl FolderLock {
             }
             Err(open) => {
                 drop(open);
-                take(&folder, LOCK_NAME, Want::Shared, PATIENCE)?.map_err(|mut f| {
+                // Only a sweep holds it exclusively, for a moment.
+                take(&folder, LOCK_NAME, Want::Shared, Duration::from_secs(2))?.map_err(|mut f| {
                     refuse(
                         dir,
                         format!(
@@ -563,10 +578,20 @@ impl FolderLock {
                 }
             }
             Mode::Sequence { identity, shard } => {
-                let joining = take(&folder, COMMIT_LOCK_NAME, Want::Exclusive, PATIENCE)?
-                    .map_err(|_| refuse(dir, "the folder is busy committing another run's files; try again"))?;
+                let joining =
+                    take(&folder, COMMIT_LOCK_NAME, Want::Exclusive, PATIENCE)?.map_err(|_| {
+                        refuse(
+                            dir,
+                            "the folder is busy committing another run's files; try again",
+                        )
+                    })?;
                 let line = format!("identity {identity}\n");
-                let sequence = match take(&folder, SEQUENCE_LOCK_NAME, Want::Exclusive, Duration::ZERO)? {
+                let sequence = match take(
+                    &folder,
+                    SEQUENCE_LOCK_NAME,
+                    Want::Exclusive,
+                    Duration::ZERO,
+                )? {
                     Ok(mut first) => {
                         first.write_text(&line)?;
                         first
@@ -578,7 +603,9 @@ impl FolderLock {
                     Err(open) => {
                         drop(open);
                         let mut joined = take(&folder, SEQUENCE_LOCK_NAME, Want::Shared, PATIENCE)?
-                            .map_err(|_| refuse(dir, "the folder's sequence lock stays busy; try again"))?;
+                            .map_err(|_| {
+                                refuse(dir, "the folder's sequence lock stays busy; try again")
+                            })?;
                         if joined.text() != line {
                             return Err(refuse(
                                 dir,
@@ -622,7 +649,9 @@ impl FolderLock {
             folder,
             commit: Mutex::new(None),
         });
-        HELD.lock().unwrap_or_else(|e| e.into_inner()).push(held.clone());
+        HELD.lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(held.clone());
         // On a signal: release every lock file this run holds in the folder.
         let release = {
             let mut files: Vec<(File, PathBuf)> = Vec::new();
@@ -680,7 +709,13 @@ impl Drop for FolderLock {
         HELD.lock()
             .unwrap_or_else(|e| e.into_inner())
             .retain(|h| !Arc::ptr_eq(h, &self.held));
-        if let Some(f) = self.held.commit.lock().unwrap_or_else(|e| e.into_inner()).take() {
+        if let Some(f) = self
+            .held
+            .commit
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .take()
+        {
             f.release_unheld();
         }
         self.role.clear();
@@ -702,7 +737,8 @@ impl<'a> CommitGuard<'a> {
         loop {
             if slot.as_ref().is_none_or(|f| !f.still_linked()) {
                 // Another run, leaving, removed the file: open the one now there.
-                *slot = Some(LockFile::open(&held.folder, COMMIT_LOCK_NAME, true)?.expect("created"));
+                *slot =
+                    Some(LockFile::open(&held.folder, COMMIT_LOCK_NAME, true)?.expect("created"));
             }
             let file = slot.as_mut().expect("opened");
             if file.try_lock(Want::Exclusive)? {
@@ -742,9 +778,10 @@ fn recover_and_sweep(folder: &Folder) -> Vec<PathBuf> {
         .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
         .filter_map(|e| e.file_name().to_str().map(String::from))
         .collect();
-    for name in names.iter().filter(|n| {
-        n.starts_with(super::stage::TEMP_PREFIX) && n.ends_with(JOURNAL_SUFFIX)
-    }) {
+    for name in names
+        .iter()
+        .filter(|n| n.starts_with(super::stage::TEMP_PREFIX) && n.ends_with(JOURNAL_SUFFIX))
+    {
         let path = folder.at(name);
         if let Ok(Some(text)) = safe_fs::read_bounded(&path, super::stage::JOURNAL_MAX_BYTES) {
             for entry in super::stage::parse_journal(&text) {
@@ -770,7 +807,11 @@ fn recover_and_sweep(folder: &Folder) -> Vec<PathBuf> {
             touched.push(folder.shown_at(name));
         }
     }
-    for e in std::fs::read_dir(folder.base()).into_iter().flatten().flatten() {
+    for e in std::fs::read_dir(folder.base())
+        .into_iter()
+        .flatten()
+        .flatten()
+    {
         let name = e.file_name();
         let Some(name) = name.to_str() else { continue };
         let regular = e.file_type().map(|t| t.is_file()).unwrap_or(false);
@@ -789,7 +830,9 @@ pub fn acquire_all(dirs: &[PathBuf]) -> Result<Vec<FolderLock>, Error> {
         .collect();
     seen.sort();
     seen.dedup();
-    seen.iter().map(|d| FolderLock::acquire(d, Mode::Dome)).collect()
+    seen.iter()
+        .map(|d| FolderLock::acquire(d, Mode::Dome))
+        .collect()
 }
 
 #[cfg(all(test, unix))]

@@ -9,9 +9,15 @@
 //! 2. [`Transaction::stage`] writes each encoded file to a temporary file
 //!    (`.domegen-*.part`) in its target's folder, reads it back from disk and runs the
 //!    format's verifier on what was read.
-//! 3. [`Transaction::commit`] renames every staged file into place. Files being replaced
-//!    are first hard-linked to a backup; if any rename fails, the ones already made are
-//!    undone, so the run's outputs commit together or not at all.
+//! 3. [`Transaction::commit`] renames every staged file into place (and removes the
+//!    files given to [`Transaction::remove`]), holding the folder's commit lock so
+//!    commits into one folder happen one at a time. With more than one file, the files
+//!    being replaced or removed are first hard-linked to backups and a journal listing
+//!    each target and its backup is written beside them; if any rename fails, the ones
+//!    already made are undone, and if the process dies meanwhile the next run into the
+//!    folder rolls the commit back from the journal ([`super::lock`]). So a run's
+//!    outputs commit together or not at all. A signal waits for a commit in progress
+//!    ([`super::interrupt`]).
 //!
 //! Dropping a transaction without committing deletes its temporary files.
 
@@ -144,7 +150,10 @@ pub fn check_managed_path(folder: &super::lock::Folder, name: &str) -> Result<Ta
     if name.len() > FILE_NAME_MAX {
         return Err(bad(
             &given,
-            format!("the file name is {} bytes long; at most {FILE_NAME_MAX} are allowed", name.len()),
+            format!(
+                "the file name is {} bytes long; at most {FILE_NAME_MAX} are allowed",
+                name.len()
+            ),
         ));
     }
     match super::safe_fs::entry(&resolved) {
@@ -285,7 +294,10 @@ impl StagedFile {
     /// Reads the staged bytes back from disk.
     pub fn read_back(&self) -> Result<Vec<u8>, Error> {
         std::fs::read(&self.temp).map_err(|source| Error::Io {
-            context: format!("reading back what was written for {}", self.target.given.display()),
+            context: format!(
+                "reading back what was written for {}",
+                self.target.given.display()
+            ),
             source,
         })
     }
@@ -420,8 +432,10 @@ impl Transaction {
                 let perms = mode
                     .clone()
                     .unwrap_or_else(|| std::fs::Permissions::from_mode(0o644));
-                std::fs::set_permissions(&s.temp, perms)
-                    .map_err(io(format!("setting permissions of {}", s.target.given.display())))?;
+                std::fs::set_permissions(&s.temp, perms).map_err(io(format!(
+                    "setting permissions of {}",
+                    s.target.given.display()
+                )))?;
             }
             backups.push(if mode.is_some() && several {
                 Some(backup_of(&s.target)?)
@@ -438,13 +452,13 @@ impl Transaction {
             Vec::new()
         } else {
             write_journals(
-            self.durable,
-            self.staged
-                .iter()
-                .zip(&backups)
-                .map(|(s, b)| (&s.target, b.as_ref()))
-                .chain(self.removed.iter().zip(removed_backups.iter().map(Some))),
-        )?
+                self.durable,
+                self.staged
+                    .iter()
+                    .zip(&backups)
+                    .map(|(s, b)| (&s.target, b.as_ref()))
+                    .chain(self.removed.iter().zip(removed_backups.iter().map(Some))),
+            )?
         };
         let mut done: Vec<(PathBuf, Option<tempfile::TempPath>)> = Vec::new();
         let mut error = None;
@@ -512,10 +526,8 @@ fn write_journals<'a>(
     let mut per_dir: Vec<(PathBuf, Vec<JournalEntry>)> = Vec::new();
     for (t, backup) in entries {
         let dir = parent_dir(&t.resolved);
-        let (Some(target), backup) = (
-            file_name_of(&t.resolved),
-            backup.map(|b| file_name_of(b)),
-        ) else {
+        let (Some(target), backup) = (file_name_of(&t.resolved), backup.map(|b| file_name_of(b)))
+        else {
             continue;
         };
         let entry = JournalEntry {

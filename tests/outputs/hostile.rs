@@ -414,7 +414,7 @@ fn item_9_a_second_run_into_a_busy_folder_is_refused_with_the_holders_pid() {
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
-    let lock = d.join("seq/.domegen.lock");
+    let lock = d.join("seq/.domegen-shard-1-of-1.lock");
     let t0 = Instant::now();
     while std::fs::read_to_string(&lock).map_or(true, |s| s.trim().is_empty())
         && t0.elapsed() < Duration::from_secs(30)

@@ -151,7 +151,10 @@ fn a_planted_lock_is_never_followed_truncated_or_removed() {
     std::fs::remove_file(&lock).unwrap();
     std::os::unix::fs::symlink("../created.txt", &lock).unwrap();
     refused(&single, d, &["symlink"]);
-    assert!(!d.join("created.txt").exists(), "a dangling lock link made its target");
+    assert!(
+        !d.join("created.txt").exists(),
+        "a dangling lock link made its target"
+    );
     // A hard link to the user's file, and a file with other contents.
     std::fs::remove_file(&lock).unwrap();
     std::fs::hard_link(d.join("p.txt"), &lock).unwrap();
@@ -174,7 +177,10 @@ fn a_planted_lock_is_never_followed_truncated_or_removed() {
     std::fs::write(&lock, b"4194304\n").unwrap();
     let o = run_within(&single, d, Duration::from_secs(60));
     assert!(o.status.success(), "{}", err(&o));
-    assert!(domegen_files(&d.join("out")).is_empty(), "locks left behind");
+    assert!(
+        domegen_files(&d.join("out")).is_empty(),
+        "locks left behind"
+    );
 }
 
 #[cfg(unix)]
@@ -192,8 +198,16 @@ fn fifos_links_and_directories_under_a_frames_name_are_refused_before_any_read()
     mkfifo(&frame);
     let before = snapshot(&seq);
     refused(&tl("seq", &["--resume"]), d, &["frame-0010.glb", "FIFO"]);
-    refused(&tl("seq", &["--shard", "1/2"]), d, &["frame-0010.glb", "FIFO"]);
-    refused(&tl("seq", &["--shard", "2/2"]), d, &["frame-0010.glb", "FIFO"]);
+    refused(
+        &tl("seq", &["--shard", "1/2"]),
+        d,
+        &["frame-0010.glb", "FIFO"],
+    );
+    refused(
+        &tl("seq", &["--shard", "2/2"]),
+        d,
+        &["frame-0010.glb", "FIFO"],
+    );
     assert_eq!(snapshot(&seq), before);
     std::fs::remove_file(&frame).unwrap();
     // A symlink out of the folder: a fresh run, --resume and --overwrite.
@@ -247,7 +261,11 @@ fn reads_are_bounded_by_what_domegen_writes() {
     std::fs::remove_file(&frame).unwrap();
     let m = seq.join("manifest.json");
     std::fs::File::create(&m).unwrap().set_len(6 << 30).unwrap();
-    refused(&tl("seq", &["--resume"]), d, &["manifest.json", "larger than"]);
+    refused(
+        &tl("seq", &["--resume"]),
+        d,
+        &["manifest.json", "larger than"],
+    );
     std::fs::remove_file(&m).unwrap();
     // A frame that is a link to an endless device.
     std::os::unix::fs::symlink("/dev/zero", &frame).unwrap();
@@ -259,7 +277,11 @@ fn an_animated_file_never_lands_on_the_frame_folders_files() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     std::fs::create_dir(d.join("r")).unwrap();
-    for name in ["r/frame-0003.glb", "r/.domegen-x.glb", "r/../r/frame-0010.glb"] {
+    for name in [
+        "r/frame-0003.glb",
+        "r/.domegen-x.glb",
+        "r/../r/frame-0010.glb",
+    ] {
         let mut a = tl("r", &[]);
         a.extend(["--animate", name]);
         refused(&a, d, &["--animate", "--out-dir"]);
@@ -288,11 +310,19 @@ fn overwrite_removes_only_the_old_sequences_own_frames() {
     assert!(o.status.success(), "{}", err(&o));
     let out = String::from_utf8_lossy(&o.stdout).into_owned();
     assert!(
-        out.contains("left in place") && out.contains("frame-0047.glb") && out.contains("frame-0099.glb"),
+        out.contains("left in place")
+            && out.contains("frame-0047.glb")
+            && out.contains("frame-0099.glb"),
         "reports what it left: {out}"
     );
-    assert_eq!(std::fs::read(seq.join("frame-0047.glb")).unwrap(), b"my notes\n");
-    assert_eq!(std::fs::read(seq.join("frame-0099.glb")).unwrap(), b"more notes\n");
+    assert_eq!(
+        std::fs::read(seq.join("frame-0047.glb")).unwrap(),
+        b"my notes\n"
+    );
+    assert_eq!(
+        std::fs::read(seq.join("frame-0099.glb")).unwrap(),
+        b"more notes\n"
+    );
     let m = manifest(&seq);
     let mut listed: Vec<String> = m["frames"]
         .as_array()
@@ -302,7 +332,11 @@ fn overwrite_removes_only_the_old_sequences_own_frames() {
         .collect();
     listed.extend(["frame-0047.glb".into(), "frame-0099.glb".into()]);
     listed.sort();
-    assert_eq!(frame_names(&seq), listed, "only the new sequence and the user's files");
+    assert_eq!(
+        frame_names(&seq),
+        listed,
+        "only the new sequence and the user's files"
+    );
     // A user's file where a new frame goes is not replaced: the run is refused.
     let o = domegen(&tl("seq", &["--step", "30m"]), d);
     assert_eq!(o.status.code(), Some(2), "{}", err(&o));
@@ -468,7 +502,11 @@ fn shards_of_one_sequence_share_a_folder_at_the_same_time() {
     other_n.extend(["--shard", "1/2"]);
     let other_n = run_within(&other_n, d, Duration::from_secs(60));
     let other = run_within(&tl("seq", &["--step", "1h"]), d, Duration::from_secs(60));
-    let single = run_within(&["--segments", "8", "seq/sky.glb"], d, Duration::from_secs(60));
+    let single = run_within(
+        &["--segments", "8", "seq/sky.glb"],
+        d,
+        Duration::from_secs(60),
+    );
     let outs: Vec<Output> = children
         .into_iter()
         .map(|c| c.wait_with_output().unwrap())
@@ -497,7 +535,10 @@ fn shards_of_one_sequence_share_a_folder_at_the_same_time() {
         .iter()
         .map(|f| f["status"].as_str().unwrap())
         .collect();
-    assert!(!statuses.contains(&"missing"), "frames missing from the manifest");
+    assert!(
+        !statuses.contains(&"missing"),
+        "frames missing from the manifest"
+    );
     let files = m["frames"]
         .as_array()
         .unwrap()
@@ -506,7 +547,11 @@ fn shards_of_one_sequence_share_a_folder_at_the_same_time() {
         .count();
     assert_eq!(files, frame_names(&d.join("seq")).len());
     assert!(files > 300);
-    assert!(domegen_files(&d.join("seq")).is_empty(), "locks left: {:?}", domegen_files(&d.join("seq")));
+    assert!(
+        domegen_files(&d.join("seq")).is_empty(),
+        "locks left: {:?}",
+        domegen_files(&d.join("seq"))
+    );
 }
 
 #[test]
@@ -515,7 +560,17 @@ fn concurrent_runs_writing_the_same_outputs_leave_one_runs_complete_set() {
     let d = dir.path();
     let turbidities = ["2", "3", "4", "5", "6", "7"];
     let args = |t: &'static str, out: &'static str, png: &'static str| {
-        vec!["--segments", "64", "--turbidity", t, "--preview", png, "--preview-size", "128", out]
+        vec![
+            "--segments",
+            "64",
+            "--turbidity",
+            t,
+            "--preview",
+            png,
+            "--preview-size",
+            "128",
+            out,
+        ]
     };
     // Each run's own pair, made alone.
     let mut pairs = Vec::new();
@@ -577,7 +632,10 @@ fn a_killed_commit_is_rolled_back_by_the_next_run() {
     std::fs::write(d.join(".domegen-0f0f0f.bak"), b"stale").unwrap();
     let o = domegen(&["--segments", "8", "other.glb"], d);
     assert!(o.status.success(), "{}", err(&o));
-    assert_eq!(std::fs::read(d.join("sky.glb")).unwrap(), b"the old sky.glb");
+    assert_eq!(
+        std::fs::read(d.join("sky.glb")).unwrap(),
+        b"the old sky.glb"
+    );
     assert!(!d.join("p.png").exists(), "the killed run's new file stays");
     assert!(domegen_files(d).is_empty(), "{:?}", domegen_files(d));
 }
@@ -658,7 +716,10 @@ fn a_folder_swapped_for_a_link_mid_run_is_still_the_one_written() {
     let o = child.wait_with_output().unwrap();
     assert!(o.status.success(), "{}", err(&o));
     assert!(
-        std::fs::read_dir(d.join("elsewhere")).unwrap().next().is_none(),
+        std::fs::read_dir(d.join("elsewhere"))
+            .unwrap()
+            .next()
+            .is_none(),
         "wrote into the folder the link points at"
     );
     let m = manifest(&d.join("moved"));
@@ -669,4 +730,179 @@ fn a_folder_swapped_for_a_link_mid_run_is_still_the_one_written() {
         .filter(|f| f["file"].is_string())
         .count();
     assert_eq!(files, frame_names(&d.join("moved")).len());
+}
+
+/// xorshift64*: the sweep's fixed-seed generator.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+    fn pick<'a>(&mut self, v: &[&'a str]) -> &'a str {
+        v[(self.next() % v.len() as u64) as usize]
+    }
+}
+
+/// What a planted name was, to check it is still that afterwards.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Planted {
+    LinkToPrecious,
+    DanglingLink,
+    Fifo,
+    Directory,
+    Sparse,
+}
+
+#[cfg(unix)]
+fn plant(path: &Path, kind: Planted) {
+    match kind {
+        Planted::LinkToPrecious => std::os::unix::fs::symlink("../precious.txt", path).unwrap(),
+        Planted::DanglingLink => std::os::unix::fs::symlink("../made-by-a-link.txt", path).unwrap(),
+        Planted::Fifo => mkfifo(path),
+        Planted::Directory => std::fs::create_dir(path).unwrap(),
+        Planted::Sparse => std::fs::File::create(path)
+            .unwrap()
+            .set_len(6 << 30)
+            .unwrap(),
+    }
+}
+
+#[cfg(unix)]
+fn still(path: &Path, kind: Planted) -> bool {
+    use std::os::unix::fs::FileTypeExt;
+    let Ok(m) = std::fs::symlink_metadata(path) else {
+        return false;
+    };
+    let t = m.file_type();
+    match kind {
+        Planted::LinkToPrecious | Planted::DanglingLink => t.is_symlink(),
+        Planted::Fifo => t.is_fifo(),
+        Planted::Directory => t.is_dir(),
+        Planted::Sparse => t.is_file() && m.len() == 6 << 30,
+    }
+}
+
+/// Random time-lapse argument vectors (the sequence, shard, resume, overwrite, night,
+/// animation and physical-model knobs flags) over a folder where domegen's lock, a
+/// frame and the manifest are planted, in random combinations, as links, FIFOs,
+/// directories and huge sparse files. Every run ends (no hang), exits 0, 1 or 2 without
+/// a panic, leaves no temporary or lock file, and the planted names and the file they
+/// point at are unchanged.
+#[cfg(unix)]
+#[test]
+fn random_sequences_over_planted_files_lose_nothing() {
+    let cases: u64 = std::env::var("HOSTILE_CASES")
+        .ok()
+        .and_then(|s| s.parse::<u64>().ok())
+        .map_or(120, |n| n / 16)
+        .max(1);
+    let flags: &[(&str, &[&str])] = &[
+        ("--step", &["2h", "3h", "90m", "0", "25h", "x"]),
+        ("--segments", &["8", "12", "0", "65537"]),
+        ("--texture", &["64x16", "0", "9000"]),
+        ("--shard", &["1/2", "2/2", "3/2", "0/1", "1/0"]),
+        ("--resume", &[]),
+        ("--overwrite", &[]),
+        ("--night", &[]),
+        ("--sun-light", &[]),
+        ("--model", &["physical", "hosek-wilkie", "preetham"]),
+        ("--quality", &["draft"]),
+        (
+            "--knobs",
+            &["bins=12", "sky-view=8x8x8", "bins=0", "multiple=2x2", "nonsense=1", "sky-view=8192x8192x8192"],
+        ),
+        (
+            "--animate",
+            &["day.glb", "seq/frame-0002.glb", "seq/day.glb", "precious.txt", "day.txt"],
+        ),
+        ("--animate-encoding", &["float", "snorm16", "bad"]),
+        ("--animate-rate", &["60", "0", "-1"]),
+        ("--max-memory", &["1G", "1K"]),
+    ];
+    let plantable = [".domegen.lock", "frame-0006.glb", "frame-0002.glb", "manifest.json"];
+    let kinds = [
+        Planted::LinkToPrecious,
+        Planted::DanglingLink,
+        Planted::Fifo,
+        Planted::Directory,
+        Planted::Sparse,
+    ];
+    let mut rng = Rng(0x5EED_2222_0000_0022);
+    let (mut ran, mut refused) = (0, 0);
+    for case in 0..cases {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::write(d.join("precious.txt"), b"precious\n").unwrap();
+        let seq = d.join("seq");
+        std::fs::create_dir(&seq).unwrap();
+        // Sometimes an earlier sequence is there first.
+        if rng.next() % 2 == 0 {
+            let o = domegen(&tl("seq", &["--segments", "8", "--step", "2h"]), d);
+            assert!(o.status.success(), "{}", err(&o));
+        }
+        let mut planted = Vec::new();
+        for name in plantable {
+            if rng.next() % 3 == 0 {
+                let kind = kinds[(rng.next() % kinds.len() as u64) as usize];
+                let p = seq.join(name);
+                if p.is_dir() {
+                    std::fs::remove_dir(&p).unwrap();
+                } else if std::fs::symlink_metadata(&p).is_ok() {
+                    std::fs::remove_file(&p).unwrap();
+                }
+                plant(&p, kind);
+                planted.push((p, kind));
+            }
+        }
+        let mut args: Vec<String> = Vec::new();
+        for _ in 0..(1 + rng.next() % 4) {
+            let (flag, values) = flags[(rng.next() % flags.len() as u64) as usize];
+            args.push(flag.into());
+            if !values.is_empty() {
+                args.push(rng.pick(values).into());
+            }
+        }
+        // The base's --step and --segments give way to the case's own.
+        let mut full: Vec<&str> = tl("seq", &[]);
+        let extra: Vec<&str> = args.iter().map(String::as_str).collect();
+        for f in ["--step", "--segments"] {
+            if extra.contains(&f) {
+                if let Some(i) = full.iter().position(|a| *a == f) {
+                    full.drain(i..i + 2);
+                }
+            }
+        }
+        full.extend(extra.iter());
+        let o = run_within(&full, d, Duration::from_secs(120));
+        let code = o.status.code();
+        let e = err(&o);
+        assert!(matches!(code, Some(0..=2)), "case {case} {full:?}: exit {code:?}: {e}");
+        assert!(!e.contains("panicked"), "case {case} {full:?}: {e}");
+        if code == Some(0) {
+            ran += 1;
+        } else {
+            refused += 1;
+        }
+        assert_eq!(
+            std::fs::read(d.join("precious.txt")).unwrap(),
+            b"precious\n",
+            "case {case} {full:?} changed the linked file: {e}"
+        );
+        assert!(
+            !d.join("made-by-a-link.txt").exists(),
+            "case {case} {full:?} wrote through a dangling link"
+        );
+        for (p, kind) in &planted {
+            assert!(still(p, *kind), "case {case} {full:?}: {} is no longer {kind:?}: {e}", p.display());
+        }
+        let left: Vec<String> = domegen_files(&seq)
+            .into_iter()
+            .filter(|n| !planted.iter().any(|(p, _)| p.ends_with(n)))
+            .collect();
+        assert!(left.is_empty(), "case {case} {full:?} left {left:?}: {e}");
+    }
+    eprintln!("{cases} random sequences over planted files: {ran} ran, {refused} refused; 0 files lost");
 }

@@ -183,11 +183,13 @@ pub(super) fn check_folder(
     new_max_frame: u64,
 ) -> Result<FolderState, Error> {
     let dir = folder.shown();
-    let refuse = |why: String| Error::OutputPath {
+    let refuse = |why: String| {
+        Error::OutputPath {
         path: dir.to_path_buf(),
         why: format!(
             "{why}; give --overwrite to replace that sequence (its frames are removed), or another --out-dir"
         ),
+    }
     };
     let mut state = FolderState::default();
     let max = max_manifest_bytes(sequence.frames().len().max(FRAMES_MAX));
@@ -206,10 +208,17 @@ pub(super) fn check_folder(
                     .as_array()
                     .into_iter()
                     .flatten()
-                    .filter_map(|f| Some((f["file"].as_str()?.to_string(), f["sha256"].as_str()?.to_string())))
+                    .filter_map(|f| {
+                        Some((
+                            f["file"].as_str()?.to_string(),
+                            f["sha256"].as_str()?.to_string(),
+                        ))
+                    })
                     .filter(|(name, _)| is_frame_name(name))
                     .collect();
-                let max = max_frame_of_manifest(&old).unwrap_or(new_max_frame).max(new_max_frame);
+                let max = max_frame_of_manifest(&old)
+                    .unwrap_or(new_max_frame)
+                    .max(new_max_frame);
                 state.replacing = Some((frames, max));
             }
             None if options.overwrite => state.replacing = Some((Vec::new(), new_max_frame)),
@@ -232,12 +241,18 @@ pub(super) fn check_folder(
             .iter()
             .map(|f| sequence.file_name(f))
             .collect();
-        for e in std::fs::read_dir(folder.base()).into_iter().flatten().flatten() {
+        for e in std::fs::read_dir(folder.base())
+            .into_iter()
+            .flatten()
+            .flatten()
+        {
             let name = e.file_name().to_string_lossy().into_owned();
             if is_frame_name(&name) && !ours.contains(&name) {
                 let what = match safe_fs::entry(&folder.at(&name)) {
                     Some((_, true)) | None => "a frame of a different sequence".to_string(),
-                    Some((kind, false)) => format!("{kind} named like a frame of a different sequence"),
+                    Some((kind, false)) => {
+                        format!("{kind} named like a frame of a different sequence")
+                    }
                 };
                 return Err(refuse(format!("holds {name}, {what}")));
             }

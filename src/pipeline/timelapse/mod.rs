@@ -20,15 +20,21 @@
 //!   match this run exactly and whose content hashes verify: the SHA-256 of the BIN
 //!   chunk each frame records in its extras (`bin_sha256`), and the SHA-256 of the whole
 //!   file the manifest records per frame (`sha256`), when an earlier manifest has it.
-//! - **One sequence per folder**: a run holds the folder's lock exclusively (a second run
-//!   is refused naming the holder's PID), and refuses a folder holding a different
-//!   sequence unless `overwrite`, which then removes the frames (`frame-NNNN.glb`, only
-//!   that pattern) that are not part of the new sequence.
+//! - **One sequence per folder**: a run holds the folder through a directory handle and
+//!   its lock files ([`crate::export::lock`]); a second run of the same shard, a
+//!   different sequence or a single dome is refused naming the holder's PID. A folder
+//!   holding a different sequence is refused unless `overwrite`: then the new frames are
+//!   staged and committed together with the manifest, so a failed run leaves the old
+//!   sequence whole, and only the old manifest's own frames (listed, SHA-256 matching)
+//!   are removed; other files named like frames are left and reported.
+//!   Inside the folder, frames, the manifest and the locks are regular files or the run
+//!   is refused; every read is non-blocking and bounded by what domegen writes there.
 //!   The manifest is written atomically and describes every frame of the sequence,
 //!   whether this run, an earlier one or another shard made it.
-//! - **Shards**: shard `K/N` renders the frames with `index % N == K`; shards can share a
-//!   folder or be copied into one, and a final `resume` run over the merged folder
-//!   renders nothing and writes the complete manifest.
+//! - **Shards**: shard `K/N` renders the frames with `index % N == K - 1`; shards of one
+//!   sequence can render into one folder at the same time (the last to finish writes the
+//!   complete manifest), or be copied into one, and a final `resume` run over the merged
+//!   folder renders nothing and writes the complete manifest.
 
 use crate::bake::sun_disc::DiscOverlay;
 use crate::error::{Error, Parameter, ParameterError};
@@ -344,7 +350,11 @@ fn run_with(
     let folder = lock.folder();
     // Every name the sequence writes is a regular file or nothing, before any work.
     let manifest_target = stage::check_managed_path(folder, "manifest.json")?;
-    let names: Vec<String> = sequence.frames().iter().map(|f| sequence.file_name(f)).collect();
+    let names: Vec<String> = sequence
+        .frames()
+        .iter()
+        .map(|f| sequence.file_name(f))
+        .collect();
     let frame_targets = names
         .iter()
         .map(|n| stage::check_managed_path(folder, n))
@@ -506,11 +516,13 @@ fn run_with(
                 _ => left.push(folder.shown_at(name)),
             }
         }
-        for e in std::fs::read_dir(folder.base()).into_iter().flatten().flatten() {
+        for e in std::fs::read_dir(folder.base())
+            .into_iter()
+            .flatten()
+            .flatten()
+        {
             let name = e.file_name().to_string_lossy().into_owned();
-            if is_frame_name(&name)
-                && !keep.contains(&name)
-                && !old.iter().any(|(n, _)| *n == name)
+            if is_frame_name(&name) && !keep.contains(&name) && !old.iter().any(|(n, _)| *n == name)
             {
                 left.push(folder.shown_at(&name));
             }
