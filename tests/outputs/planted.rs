@@ -812,7 +812,13 @@ fn random_sequences_over_planted_files_lose_nothing() {
         ("--quality", &["draft"]),
         (
             "--knobs",
-            &["bins=12", "sky-view=8x8x8", "bins=0", "nonsense=1", "sky-view=8192x8192x8192"],
+            &[
+                "bins=12",
+                "sky-view=8x8x8",
+                "bins=0",
+                "nonsense=1",
+                "sky-view=8192x8192x8192",
+            ],
         ),
         (
             "--animate",
@@ -821,7 +827,12 @@ fn random_sequences_over_planted_files_lose_nothing() {
         ("--animate-encoding", &["float", "snorm16", "bad"]),
         ("--max-memory", &["1G", "1K"]),
     ];
-    let plantable = [".domegen.lock", "frame-0006.glb", "frame-0002.glb", "manifest.json"];
+    let plantable = [
+        ".domegen.lock",
+        "frame-0006.glb",
+        "frame-0002.glb",
+        "manifest.json",
+    ];
     let kinds = [
         Planted::LinkToPrecious,
         Planted::DanglingLink,
@@ -881,7 +892,10 @@ fn random_sequences_over_planted_files_lose_nothing() {
         let o = run_within(&full, d, Duration::from_secs(120));
         let code = o.status.code();
         let e = err(&o);
-        assert!(matches!(code, Some(0..=2)), "case {case} {full:?}: exit {code:?}: {e}");
+        assert!(
+            matches!(code, Some(0..=2)),
+            "case {case} {full:?}: exit {code:?}: {e}"
+        );
         assert!(!e.contains("panicked"), "case {case} {full:?}: {e}");
         if code == Some(0) {
             ran += 1;
@@ -898,7 +912,11 @@ fn random_sequences_over_planted_files_lose_nothing() {
             "case {case} {full:?} wrote through a dangling link"
         );
         for (p, kind) in &planted {
-            assert!(still(p, *kind), "case {case} {full:?}: {} is no longer {kind:?}: {e}", p.display());
+            assert!(
+                still(p, *kind),
+                "case {case} {full:?}: {} is no longer {kind:?}: {e}",
+                p.display()
+            );
         }
         let left: Vec<String> = domegen_files(&seq)
             .into_iter()
@@ -906,5 +924,7 @@ fn random_sequences_over_planted_files_lose_nothing() {
             .collect();
         assert!(left.is_empty(), "case {case} {full:?} left {left:?}: {e}");
     }
-    eprintln!("{cases} random sequences over planted files: {ran} ran, {refused} refused; 0 files lost");
+    eprintln!(
+        "{cases} random sequences over planted files: {ran} ran, {refused} refused; 0 files lost"
+    );
 }
