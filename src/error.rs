@@ -271,8 +271,17 @@ impl Error {
 }
 
 /// A number as messages show it: at most 6 significant digits (`1e308` stays short),
-/// integers and short decimals as typed.
+/// integers and short decimals as typed. A refusal shows its value with
+/// [`shown_outside`] instead, which keeps more digits where 6 would round the value
+/// onto the bound or into the range.
 pub fn shown(value: f64) -> String {
+    with_digits(value, 6)
+}
+
+/// `value` with at most `digits` significant digits (1 ≤ `digits` ≤ 17) in the style of
+/// [`shown`]: as typed when that is short, plain decimals for exponents −5 to 5,
+/// `1.5e-9` style beyond, trailing zeros trimmed.
+fn with_digits(value: f64, digits: usize) -> String {
     if !value.is_finite() {
         return value.to_string();
     }
@@ -280,7 +289,8 @@ pub fn shown(value: f64) -> String {
     if plain.len() <= 10 {
         return plain;
     }
-    let g = format!("{value:.5e}");
+    let sig = digits.clamp(1, 17) - 1;
+    let g = format!("{value:.sig$e}");
     // Trim trailing zeros of the mantissa: 1.00000e308 → 1e308.
     match g.split_once('e') {
         Some((m, e)) => {
@@ -291,8 +301,8 @@ pub fn shown(value: f64) -> String {
             };
             let e: i32 = e.parse().unwrap_or(0);
             if (-5..=5).contains(&e) {
-                let digits = (5 - e).max(0) as usize;
-                let f = format!("{value:.digits$}");
+                let decimals = (sig as i32 - e).max(0) as usize;
+                let f = format!("{value:.decimals$}");
                 if f.contains('.') {
                     f.trim_end_matches('0').trim_end_matches('.').to_string()
                 } else {
@@ -304,4 +314,31 @@ pub fn shown(value: f64) -> String {
         }
         None => g,
     }
+}
+
+/// Numbers a refusal shows, comma-separated: as [`shown`] prints them (at most 6
+/// significant digits) where the numbers as printed are still `refused`, else with as
+/// many more digits as it takes, so that a message never shows a value on its bound or
+/// inside its range (`0.000999999999`, not `0.001`, is outside `0.001 ≤ radius`). With
+/// 17 digits every number prints exactly, so a refused value always shows as refused.
+pub fn shown_refused(values: &[f64], refused: impl Fn(&[f64]) -> bool) -> String {
+    for digits in 6..=17 {
+        let texts: Vec<String> = values.iter().map(|&v| with_digits(v, digits)).collect();
+        let back: Option<Vec<f64>> = texts.iter().map(|t| t.parse().ok()).collect();
+        if back.is_some_and(|b| refused(&b)) {
+            return texts.join(",");
+        }
+    }
+    // Only for a caller whose `refused` does not hold of the values themselves.
+    values
+        .iter()
+        .map(f64::to_string)
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// One refused number as a message shows it: [`shown_refused`] for a value outside
+/// the values that `accepted` admits.
+pub fn shown_outside(value: f64, accepted: impl Fn(f64) -> bool) -> String {
+    shown_refused(&[value], |v| !accepted(v[0]))
 }

@@ -84,7 +84,7 @@ impl Albedo {
             if !c.iter().all(|v| (0.0..=1.0).contains(v)) {
                 return Err(ParameterError::new(
                     Parameter::GroundAlbedo,
-                    format!("{},{},{}", c[0], c[1], c[2]),
+                    crate::error::shown_refused(&c, |c| !c.iter().all(|v| (0.0..=1.0).contains(v))),
                     "0 ≤ albedo ≤ 1 per channel",
                     "a surface reflects at most the light it receives",
                 ));

@@ -201,7 +201,9 @@ impl Atmosphere {
         if !(TURBIDITY_MIN..=TURBIDITY_MAX).contains(&turbidity) {
             return Err(ParameterError::new(
                 Parameter::Turbidity,
-                turbidity,
+                crate::error::shown_outside(turbidity, |t| {
+                    (TURBIDITY_MIN..=TURBIDITY_MAX).contains(&t)
+                }),
                 TURBIDITY_RANGE,
                 "aerial perspective uses the sky's turbidity, valid where the Preetham fit is",
             ));

@@ -49,7 +49,7 @@ impl EnvironmentSpec {
         if !(0.0..=1.0).contains(&ground_albedo) {
             return Err(ParameterError::new(
                 Parameter::GroundAlbedo,
-                ground_albedo,
+                crate::error::shown_outside(ground_albedo, |v| (0.0..=1.0).contains(&v)),
                 "0 ≤ albedo ≤ 1",
                 "a surface reflects at most the light it receives",
             ));

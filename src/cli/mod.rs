@@ -117,25 +117,17 @@ fn flag(p: Parameter) -> &'static str {
     }
 }
 
-/// A parameter error phrased for the command line.
+/// A parameter error phrased for the command line. The value is shown as the library
+/// formatted it: short, with the digits that keep it outside the range
+/// ([`domegen::error::shown_outside`]); rounding it again here could put it back inside.
 pub fn usage(e: &ParameterError) -> String {
     format!(
         "{} {} is outside the allowed range {}: {}",
         flag(e.parameter),
-        shown_value(&e.value),
+        e.value,
         e.allowed,
         e.why
     )
-}
-
-/// A value for a message: numbers with at most 6 significant digits
-/// ([`domegen::error::shown`]), anything else as typed.
-fn shown_value(v: &str) -> String {
-    let one = |t: &str| match t.trim().parse::<f64>() {
-        Ok(x) if t.trim().len() > 10 => domegen::error::shown(x),
-        _ => t.to_string(),
-    };
-    v.split(',').map(one).collect::<Vec<_>>().join(",")
 }
 
 /// Whether the user typed `id` (rather than clap filling in its default).
@@ -530,7 +522,7 @@ fn run_single(args: &Args) -> Result<String, Error> {
             value: format!(
                 "(not given; its default, 1.7 m above the terrain's centre with --radius {}, is {})",
                 domegen::error::shown(args.settings.dome.radius_m()),
-                shown_value(&p.value)
+                p.value
             ),
             ..p
         })

@@ -49,7 +49,7 @@ pub(super) fn validate_timelapse(
     if !(lo..=hi).contains(&t.elevation) {
         return Err(format!(
             "--elevation {} is outside the allowed range -1000 to 10000 m: below the Dead Sea to above Everest, where the standard atmosphere sets the refraction",
-            domegen::error::shown(t.elevation)
+            domegen::error::shown_outside(t.elevation, |e| (lo..=hi).contains(&e))
         ));
     }
     let parallelism = std::thread::available_parallelism().map_or(1, |n| n.get());

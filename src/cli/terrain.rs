@@ -64,25 +64,28 @@ pub(super) fn terrain_request(
         None => [0.0, 0.08 * size],
     };
     let spec = TerrainSpec::new(source, size, height, raw.decimate).map_err(|e| {
+        use domegen::error::{shown_outside, shown_refused};
+        use domegen::geometry::terrain::{HEIGHT_MAX_M, SIZE_MAX_M, SIZE_MIN_M};
         let msg = terrain_usage(&e);
+        // The default heights are refused only for reaching above the highest.
+        let default_height = shown_refused(&[0.0, 0.08 * size], |h| h[1] > HEIGHT_MAX_M);
+        let default_from = shown_outside(size, |s| 0.08 * s <= HEIGHT_MAX_M);
         let derived = match &e {
             TerrainError::Parameter(p) => p.parameter,
             _ => Parameter::Eye,
         };
         match (derived, &raw.terrain_height, raw.terrain_size) {
             (Parameter::TerrainHeightRange, None, Some(_)) => format!(
-                "--terrain-height was not given: its default 0,{} (8 % of --terrain-size {}) is out of range; give --terrain-height MIN,MAX or a smaller --terrain-size ({msg})",
-                domegen::error::shown(0.08 * size),
-                domegen::error::shown(size)
+                "--terrain-height was not given: its default {default_height} (8 % of --terrain-size {}) is out of range; give --terrain-height MIN,MAX or a smaller --terrain-size ({msg})",
+                default_from
             ),
             (Parameter::TerrainHeightRange, None, None) => format!(
-                "--terrain-height was not given: its default 0,{} (8 % of the terrain size, which defaults to --radius {}) is out of range; give --terrain-height MIN,MAX or --terrain-size ({msg})",
-                domegen::error::shown(0.08 * size),
-                domegen::error::shown(size)
+                "--terrain-height was not given: its default {default_height} (8 % of the terrain size, which defaults to --radius {}) is out of range; give --terrain-height MIN,MAX or --terrain-size ({msg})",
+                default_from
             ),
             (Parameter::TerrainSize, _, None) => format!(
                 "--terrain-size was not given: its default is --radius {}; give --terrain-size ({msg})",
-                domegen::error::shown(size)
+                shown_outside(size, |s| (SIZE_MIN_M..=SIZE_MAX_M).contains(&s))
             ),
             _ => msg,
         }

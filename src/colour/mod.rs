@@ -142,7 +142,9 @@ pub fn check_exposure(exposure_ev: f64) -> Result<(), crate::error::ParameterErr
     } else {
         Err(crate::error::ParameterError::new(
             crate::error::Parameter::Exposure,
-            exposure_ev,
+            crate::error::shown_outside(exposure_ev, |v| {
+                (-EXPOSURE_EV_LIMIT..=EXPOSURE_EV_LIMIT).contains(&v)
+            }),
             "-20 ≤ EV ≤ 20",
             "2^20 covers every sky from night to the sun's disc",
         ))

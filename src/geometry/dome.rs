@@ -81,7 +81,9 @@ impl DomeSpec {
         if !(RADIUS_MIN_M..=RADIUS_MAX_M).contains(&radius_m) {
             return Err(ParameterError::new(
                 Parameter::Radius,
-                radius_m,
+                crate::error::shown_outside(radius_m, |r| {
+                    (RADIUS_MIN_M..=RADIUS_MAX_M).contains(&r)
+                }),
                 "0.001 ≤ radius ≤ 1e7 (metres)",
                 "f32 positions lose the dome's shape outside this range",
             ));

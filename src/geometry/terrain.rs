@@ -121,24 +121,26 @@ impl TerrainSpec {
         if !(SIZE_MIN_M..=SIZE_MAX_M).contains(&size_m) {
             let why = if !size_m.is_finite() {
                 "the size must be a finite number"
-            } else if size_m <= 0.0 {
+            } else if size_m < SIZE_MIN_M {
                 "a terrain needs a positive extent"
             } else {
                 "the terrain must fit inside the largest dome (radius 1e7 m)"
             };
             return Err(TerrainError::invalid(
                 Parameter::TerrainSize,
-                size_m,
+                crate::error::shown_outside(size_m, |s| (SIZE_MIN_M..=SIZE_MAX_M).contains(&s)),
                 "0.01 ≤ size ≤ 1.414e7 (metres, side of the square)",
                 why,
             ));
         }
         let [lo, hi] = height_range_m;
-        let range_text = || format!("{lo},{hi}");
+        // The range as a refusal shows it: with the digits that keep it refused.
+        let range_text =
+            |refused: fn(&[f64]) -> bool| crate::error::shown_refused(&[lo, hi], refused);
         if !(lo.is_finite() && hi.is_finite()) {
             return Err(TerrainError::invalid(
                 Parameter::TerrainHeightRange,
-                range_text(),
+                range_text(|h| !h.iter().all(|v| v.is_finite())),
                 "-1000 ≤ h_min ≤ h_max ≤ 10000 (metres)",
                 "heights must be finite numbers",
             ));
@@ -146,7 +148,7 @@ impl TerrainSpec {
         if lo > hi {
             return Err(TerrainError::invalid(
                 Parameter::TerrainHeightRange,
-                range_text(),
+                range_text(|h| h[0] > h[1]),
                 "-1000 ≤ h_min ≤ h_max ≤ 10000 (metres)",
                 "the range is inverted: give the lowest height first",
             ));
@@ -154,7 +156,7 @@ impl TerrainSpec {
         if lo < HEIGHT_MIN_M || hi > HEIGHT_MAX_M {
             return Err(TerrainError::invalid(
                 Parameter::TerrainHeightRange,
-                range_text(),
+                range_text(|h| h[0] < HEIGHT_MIN_M || h[1] > HEIGHT_MAX_M),
                 "-1000 ≤ h_min ≤ h_max ≤ 10000 (metres)",
                 "y = 0 is sea level; the haze and molecule density profiles \
                  (scale heights 1.2 km and 8.8 km) and the ground-level sky model \
@@ -658,11 +660,10 @@ pub fn default_eye(terrain: &TerrainMesh) -> [f64; 3] {
 /// [`EYE_CLEARANCE_MIN_M`] above the surface under it. An eye beside the terrain
 /// (outside its footprint) has no ground under it and is accepted.
 pub fn eye_above_terrain(terrain: &TerrainMesh, eye: [f64; 3]) -> Result<(), TerrainError> {
-    let text = || format!("{},{},{}", eye[0], eye[1], eye[2]);
     if !eye.iter().all(|v| v.is_finite()) {
         return Err(TerrainError::invalid(
             Parameter::Eye,
-            text(),
+            crate::error::shown_refused(&eye, |e| !e.iter().all(|v| v.is_finite())),
             "finite x,y,z (metres)",
             "the eye must be a point in space",
         ));
@@ -671,7 +672,7 @@ pub fn eye_above_terrain(terrain: &TerrainMesh, eye: [f64; 3]) -> Result<(), Ter
         if eye[1] < ground + EYE_CLEARANCE_MIN_M {
             return Err(TerrainError::invalid(
                 Parameter::Eye,
-                text(),
+                crate::error::shown_refused(&eye, |e| e[1] < ground + EYE_CLEARANCE_MIN_M),
                 format!(
                     "y ≥ {} m here (the ground under the eye is at y = {ground} m, plus \
                      {EYE_CLEARANCE_MIN_M} m clearance)",
@@ -688,14 +689,16 @@ pub fn eye_above_terrain(terrain: &TerrainMesh, eye: [f64; 3]) -> Result<(), Ter
 /// Checks that the viewpoint lies inside the dome (`|eye| < R`, heights below 0 counting
 /// as 0), so the sky the dome shows surrounds it.
 pub fn eye_inside_dome(eye: [f64; 3], radius_m: f64) -> Result<(), TerrainError> {
-    let y = eye[1].max(0.0);
-    let d = (eye[0] * eye[0] + y * y + eye[2] * eye[2]).sqrt();
-    if d < radius_m {
+    let inside = |eye: &[f64]| {
+        let y = eye[1].max(0.0);
+        (eye[0] * eye[0] + y * y + eye[2] * eye[2]).sqrt() < radius_m
+    };
+    if inside(&eye) {
         Ok(())
     } else {
         Err(TerrainError::invalid(
             Parameter::Eye,
-            format!("{},{},{}", eye[0], eye[1], eye[2]),
+            crate::error::shown_refused(&eye, |e| !inside(e)),
             format!("distance from the dome's centre < radius {radius_m} m"),
             "the eye must be under the dome to see the sky it shows",
         ))

@@ -26,7 +26,8 @@ pub struct Bound {
 }
 
 impl Bound {
-    /// Checks `value` (library units); the error shows it in user units.
+    /// Checks `value` (library units); the error shows it in user units, with the digits
+    /// it takes to show it outside the range ([`crate::error::shown_outside`]).
     pub fn check(&self, value: f64) -> Result<f64, ParameterError> {
         if (self.min..=self.max).contains(&value) {
             return Ok(value);
@@ -40,7 +41,9 @@ impl Bound {
         };
         Err(ParameterError::new(
             self.parameter,
-            crate::error::shown(value * self.shown_per_unit),
+            crate::error::shown_outside(value * self.shown_per_unit, |v| {
+                (self.min * self.shown_per_unit..=self.max * self.shown_per_unit).contains(&v)
+            }),
             self.allowed,
             why,
         ))

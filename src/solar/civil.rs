@@ -9,7 +9,7 @@ use std::fmt;
 
 use chrono::{Datelike, NaiveDate, NaiveDateTime, NaiveTime, TimeDelta, Timelike};
 
-use crate::error::{shown, Parameter, ParameterError};
+use crate::error::{shown, shown_outside, Parameter, ParameterError};
 
 /// First calendar year [`UtcDateTime`] accepts: the first full year of the Gregorian
 /// calendar. Earlier dates would be read in another calendar than the one this type
@@ -123,8 +123,9 @@ impl UtcDateTime {
             return Err(time_error(time_text, "hours run 0-23 and minutes 0-59"));
         }
         if !(second.is_finite() && (0.0..60.0).contains(&second)) {
+            let second = shown_outside(second, |s| (0.0..60.0).contains(&s));
             return Err(time_error(
-                time_text,
+                format!("{hour:02}:{minute:02}:{second}"),
                 "seconds lie in [0, 60); leap seconds are not represented",
             ));
         }
@@ -189,7 +190,7 @@ impl UtcDateTime {
         if !(seconds.is_finite() && seconds.abs() <= SHIFT_MAX_S) {
             return Err(ParameterError::new(
                 Parameter::TimeShift,
-                shown(seconds),
+                shown_outside(seconds, |s| s.is_finite() && s.abs() <= SHIFT_MAX_S),
                 "finite, at most ±2e11 s",
                 "a shift must land within the supported years 1583 to 5999",
             ));

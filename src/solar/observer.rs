@@ -1,6 +1,6 @@
 //! The observer: place on the Earth and the air the sun is seen through.
 
-use crate::error::{shown, Parameter, ParameterError};
+use crate::error::{shown_outside, Parameter, ParameterError};
 
 /// Where the sun is seen from, and the air it is seen through (for refraction).
 ///
@@ -14,17 +14,24 @@ pub struct Observer {
     temperature_c: f64,
 }
 
+/// Checks that `value` is finite and `ok`; a refusal shows the value outside the range.
 fn check(
     parameter: Parameter,
     value: f64,
-    ok: bool,
+    ok: impl Fn(f64) -> bool,
     allowed: &'static str,
     why: &'static str,
 ) -> Result<(), ParameterError> {
-    if value.is_finite() && ok {
+    let accepted = |v: f64| v.is_finite() && ok(v);
+    if accepted(value) {
         Ok(())
     } else {
-        Err(ParameterError::new(parameter, shown(value), allowed, why))
+        Err(ParameterError::new(
+            parameter,
+            shown_outside(value, accepted),
+            allowed,
+            why,
+        ))
     }
 }
 
@@ -51,35 +58,35 @@ impl Observer {
         check(
             Parameter::Latitude,
             latitude_deg,
-            (-90.0..=90.0).contains(&latitude_deg),
+            |v| (-90.0..=90.0).contains(&v),
             "-90 to 90 degrees north",
             "a latitude lies between the poles",
         )?;
         check(
             Parameter::Longitude,
             longitude_deg,
-            (-180.0..=180.0).contains(&longitude_deg),
+            |v| (-180.0..=180.0).contains(&v),
             "-180 to 180 degrees east",
             "longitudes are counted east of Greenwich, west negative",
         )?;
         check(
             Parameter::Elevation,
             elevation_m,
-            (-6_500_000.0..=100_000.0).contains(&elevation_m),
+            |v| (-6_500_000.0..=100_000.0).contains(&v),
             "-6500000 to 100000 m",
             "the observer stands above the Earth's centre and within the atmosphere",
         )?;
         check(
             Parameter::Pressure,
             pressure_hpa,
-            (0.0..=2000.0).contains(&pressure_hpa),
+            |v| (0.0..=2000.0).contains(&v),
             "0 to 2000 hPa",
             "the refraction model's range; 0 turns refraction off",
         )?;
         check(
             Parameter::Temperature,
             temperature_c,
-            temperature_c > -273.0 && temperature_c <= 100.0,
+            |v| v > -273.0 && v <= 100.0,
             "-273 < T <= 100 °C",
             "the refraction model divides by 273 + T",
         )?;

@@ -4,7 +4,7 @@ use solar_positioning::time::JulianDate;
 use solar_positioning::{Error as SpaError, Location, RefractionCorrection, SolarPositions};
 
 use super::{Observer, UtcDateTime};
-use crate::error::{shown, Parameter, ParameterError};
+use crate::error::{shown, shown_outside, Parameter, ParameterError};
 
 /// The sun's angular radius the paper uses for the sunrise/sunset rule, 0.26667° (§3.14,
 /// the note under equation 42; appendix A.2).
@@ -98,7 +98,7 @@ fn prepared(
     if !(delta_t_s.is_finite() && delta_t_s.abs() <= DELTA_T_MAX_S) {
         return Err(ParameterError::new(
             Parameter::DeltaT,
-            shown(delta_t_s),
+            shown_outside(delta_t_s, |d| d.is_finite() && d.abs() <= DELTA_T_MAX_S),
             "-86400 s to 86400 s",
             "delta T is about 69 s today and below 16 h in every supported year",
         ));

@@ -477,3 +477,335 @@ fn minimal_large_and_extreme_meshes_write_and_verify() {
         );
     }
 }
+
+/// One bounded input: how the library is called with a value in user units, the range
+/// as numbers (user units) and as its refusal prints it, and how to read the refused
+/// number back from the printed value.
+struct Bounded {
+    name: &'static str,
+    lo: f64,
+    hi: f64,
+    /// Whether `lo` itself is refused (`lo < v`) and `hi` itself (`v < hi`).
+    open: (bool, bool),
+    /// Text the `allowed` range contains.
+    range: &'static str,
+    refuse: Box<dyn Fn(f64) -> Option<domegen::ParameterError>>,
+    /// The refused number in the printed value.
+    read: fn(&str) -> Option<f64>,
+}
+
+fn whole(s: &str) -> Option<f64> {
+    s.parse().ok()
+}
+fn first(s: &str) -> Option<f64> {
+    s.split(',').next()?.parse().ok()
+}
+fn second(s: &str) -> Option<f64> {
+    s.split(',').nth(1)?.parse().ok()
+}
+fn seconds_field(s: &str) -> Option<f64> {
+    s.rsplit(':').next()?.parse().ok()
+}
+
+fn bounded_inputs() -> Vec<Bounded> {
+    use domegen::sky::domain::{Bound, GROUND_ALBEDO, SUN_AZIMUTH};
+    use domegen::sky::ModelKind;
+    use domegen::solar::{Observer, UtcDateTime};
+    let mut v = Vec::new();
+    let mut bound = |name: &'static str, b: Bound| {
+        let spu = b.shown_per_unit;
+        v.push(Bounded {
+            name,
+            lo: b.min * spu,
+            hi: b.max * spu,
+            open: (false, false),
+            range: b.allowed,
+            refuse: Box::new(move |x| b.check(x / spu).err()),
+            read: whole,
+        });
+    };
+    for kind in ModelKind::ALL {
+        let d = kind.domain();
+        bound("turbidity", d.turbidity);
+        bound("sun zenith", d.sun_zenith);
+        for b in [d.ground_albedo, d.altitude, d.ozone].into_iter().flatten() {
+            bound("physical input", b);
+        }
+    }
+    bound("sun azimuth", SUN_AZIMUTH);
+    bound("ground albedo", GROUND_ALBEDO);
+    bound(
+        "scattering orders",
+        domegen::sky::physical::SCATTERING_ORDERS,
+    );
+    bound("sun turbidity", domegen::sun::transmittance::TURBIDITY);
+    bound("sun zenith (sun)", domegen::sun::transmittance::SUN_ZENITH);
+    let mut f = |name, lo, hi, open, range, refuse: Box<dyn Fn(f64) -> Option<_>>, read| {
+        v.push(Bounded {
+            name,
+            lo,
+            hi,
+            open,
+            range,
+            refuse,
+            read,
+        })
+    };
+    let closed = (false, false);
+    let observer = |i: usize| {
+        move |x: f64| {
+            let mut a = [0.0, 0.0, 0.0, 1000.0, 10.0];
+            a[i] = x;
+            Observer::new(a[0], a[1], a[2], a[3], a[4]).err()
+        }
+    };
+    f(
+        "latitude",
+        -90.0,
+        90.0,
+        closed,
+        "-90 to 90",
+        Box::new(observer(0)),
+        whole,
+    );
+    f(
+        "longitude",
+        -180.0,
+        180.0,
+        closed,
+        "-180 to 180",
+        Box::new(observer(1)),
+        whole,
+    );
+    f(
+        "elevation",
+        -6.5e6,
+        1e5,
+        closed,
+        "-6500000 to 100000",
+        Box::new(observer(2)),
+        whole,
+    );
+    f(
+        "pressure",
+        0.0,
+        2000.0,
+        closed,
+        "0 to 2000",
+        Box::new(observer(3)),
+        whole,
+    );
+    f(
+        "temperature",
+        -273.0,
+        100.0,
+        (true, false),
+        "-273 < T <= 100",
+        Box::new(observer(4)),
+        whole,
+    );
+    f(
+        "radius",
+        0.001,
+        1e7,
+        closed,
+        "0.001 ≤ radius ≤ 1e7",
+        Box::new(|x| DomeSpec::new(64, Some(16), x, false).err()),
+        whole,
+    );
+    f(
+        "exposure",
+        -20.0,
+        20.0,
+        closed,
+        "-20 ≤ EV ≤ 20",
+        Box::new(|x| domegen::colour::check_exposure(x).err()),
+        whole,
+    );
+    f(
+        "max error",
+        0.1,
+        50.0,
+        closed,
+        "0.1 ≤ ΔE00 ≤ 50",
+        Box::new(|x| domegen::pipeline::max_error::MaxError::new(x).err()),
+        whole,
+    );
+    f(
+        "environment ground albedo",
+        0.0,
+        1.0,
+        closed,
+        "0 ≤ albedo ≤ 1",
+        Box::new(|x| domegen::bake::environment::EnvironmentSpec::new(64, x, 0.0).err()),
+        whole,
+    );
+    f(
+        "aerial turbidity",
+        1.7,
+        10.0,
+        closed,
+        "1.7 ≤ T ≤ 10",
+        Box::new(|x| domegen::aerial::Atmosphere::new(x).err()),
+        whole,
+    );
+    let terrain = |size: f64, h: [f64; 2]| {
+        use domegen::geometry::terrain::{TerrainError, TerrainSource, TerrainSpec};
+        let source = TerrainSource::Procedural {
+            seed: 1,
+            samples: 9,
+        };
+        match TerrainSpec::new(source, size, h, 1) {
+            Err(TerrainError::Parameter(p)) => Some(p),
+            _ => None,
+        }
+    };
+    f(
+        "terrain size",
+        0.01,
+        1.414e7,
+        closed,
+        "0.01 ≤ size ≤ 1.414e7",
+        Box::new(move |x| terrain(x, [0.0, 1.0])),
+        whole,
+    );
+    f(
+        "terrain lowest height",
+        -1000.0,
+        f64::INFINITY,
+        closed,
+        "-1000 ≤ h_min",
+        Box::new(move |x| terrain(100.0, [x, 10_000.0])),
+        first,
+    );
+    f(
+        "terrain highest height",
+        f64::NEG_INFINITY,
+        10_000.0,
+        closed,
+        "h_max ≤ 10000",
+        Box::new(move |x| terrain(100.0, [-1000.0, x])),
+        second,
+    );
+    f(
+        "time step",
+        1.0,
+        86_400.0,
+        closed,
+        "1 s to 24 h",
+        Box::new(|x| {
+            let o = Observer::new(0.0, 0.0, 0.0, 1000.0, 10.0).unwrap();
+            domegen::pipeline::timelapse::Sequence::new(o, "2020-03-20", "00:00", "00:00", x, 0)
+                .err()
+        }),
+        whole,
+    );
+    f(
+        "animation rate",
+        0.01,
+        3600.0,
+        closed,
+        "0.01 to 3600",
+        Box::new(|x| domegen::pipeline::timelapse::animate::check_rate(x).err()),
+        whole,
+    );
+    let noon = UtcDateTime::new(2020, 3, 20, 12, 0, 0.0).unwrap();
+    f(
+        "time shift",
+        -2e11,
+        2e11,
+        closed,
+        "at most ±2e11 s",
+        Box::new(move |x| noon.plus_seconds(x).err()),
+        whole,
+    );
+    f(
+        "delta T",
+        -86_400.0,
+        86_400.0,
+        closed,
+        "-86400 s to 86400 s",
+        Box::new(move |x| domegen::solar::geocentric(&noon, x).err()),
+        whole,
+    );
+    f(
+        "second of a minute",
+        0.0,
+        60.0,
+        (false, true),
+        "23:59:59.999",
+        Box::new(|x| UtcDateTime::new(2020, 3, 20, 12, 0, x).err()),
+        seconds_field,
+    );
+    v
+}
+
+/// A value beside `bound`, toward `low` or above: `k` ulps, or a relative step of
+/// m × 10^-e (relative to at least 1, so a bound of 0 is left by a normal number).
+fn beside(bound: f64, low: bool, ulps: Option<u32>, m: f64, e: i32) -> f64 {
+    match ulps {
+        Some(k) if bound != 0.0 => {
+            (0..k).fold(bound, |v, _| if low { v.next_down() } else { v.next_up() })
+        }
+        _ => {
+            let step = bound.abs().max(1.0) * m * 10f64.powi(-e);
+            if low {
+                bound - step
+            } else {
+                bound + step
+            }
+        }
+    }
+}
+
+/// A refusal never contradicts itself: for a value just outside a bound (and for the
+/// bound itself where it is excluded), the value as printed parses back to a number
+/// outside the printed range, however close to the bound it is.
+#[test]
+fn refused_values_print_outside_the_range_they_are_refused_by() {
+    for b in bounded_inputs() {
+        let outside = |x: f64| {
+            (if b.open.0 { x <= b.lo } else { x < b.lo })
+                || (if b.open.1 { x >= b.hi } else { x > b.hi })
+        };
+        let strategy = (
+            any::<bool>(),
+            proptest::option::of(0u32..=4),
+            1.0f64..10.0,
+            1i32..=16,
+        );
+        check(b.name, 256, strategy, |(low, ulps, m, e)| {
+            let bound = if low { b.lo } else { b.hi };
+            prop_assume!(bound.is_finite());
+            let x = beside(bound, low, ulps, m, e);
+            prop_assume!(outside(x));
+            let err = (b.refuse)(x);
+            prop_assert!(err.is_some(), "{}: {x:e} accepted", b.name);
+            let err = err.unwrap();
+            prop_assert!(
+                err.allowed.contains(b.range),
+                "{}: range {:?} lacks {:?}",
+                b.name,
+                err.allowed,
+                b.range
+            );
+            let read = (b.read)(&err.value);
+            prop_assert!(read.is_some(), "{}: no number in {:?}", b.name, err.value);
+            let shown = read.unwrap();
+            prop_assert!(
+                outside(shown),
+                "{}: {x:e} printed as {:?}, inside {}: {err}",
+                b.name,
+                err.value,
+                b.range
+            );
+            prop_assert!(
+                err.value.len() <= 40,
+                "{}: {:?} too long",
+                b.name,
+                err.value
+            );
+            Ok(())
+        });
+    }
+}

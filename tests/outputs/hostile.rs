@@ -855,3 +855,401 @@ fn random_argument_vectors_never_panic_leave_temp_files_or_change_files_on_failu
     }
     eprintln!("{cases} random argument vectors: {ok} ran, {no} refused; 0 files lost");
 }
+
+/// The value a refusal prints before " is outside the allowed range", the `index`-th of
+/// a comma-separated list.
+fn printed_value(stderr: &str, index: usize) -> f64 {
+    let head = stderr
+        .split(" is outside the allowed range")
+        .next()
+        .unwrap_or_default();
+    let token = head.rsplit(' ').next().unwrap_or_default();
+    let part = token.split(',').nth(index).unwrap_or_default();
+    part.parse()
+        .unwrap_or_else(|_| panic!("no number {index} in {token:?}: {stderr}"))
+}
+
+#[test]
+fn refusals_print_values_just_outside_a_bound_as_outside() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    refused(
+        &["--radius", "0.000999999999", "x.glb"],
+        d,
+        &["--radius 0.000999999999 is outside the allowed range 0.001 ≤ radius ≤ 1e7"],
+    );
+    let lon = [
+        "timelapse",
+        "--lat",
+        "0",
+        "--lon",
+        "180.0000001",
+        "--date",
+        "2020-03-20",
+        "--utc-offset",
+        "Z",
+    ];
+    refused(
+        &lon,
+        d,
+        &["--lon 180.0000001 is outside the allowed range -180 to 180"],
+    );
+    refused(
+        &["--terrain", "--terrain-height", "5.0000000001,5", "x.glb"],
+        d,
+        &["--terrain-height 5.0000000001,5 is outside", "inverted"],
+    );
+    // A default derived from a value shows that value as it takes to be refused.
+    refused(
+        &["--terrain", "--terrain-size", "125000.0000001", "x.glb"],
+        d,
+        &[
+            "its default 0,10000.00000001 (8 % of --terrain-size 125000.0000001)",
+            "--terrain-height 0,10000.00000001 is outside",
+        ],
+    );
+    // A terrain too small is not "too large for the dome".
+    let e = refused(
+        &["--terrain", "--terrain-size", "0.005", "x.glb"],
+        d,
+        &["--terrain-size 0.005 is outside", "positive extent"],
+    );
+    assert!(!e.contains("largest dome"), "{e}");
+    // Long values far outside stay short.
+    refused(
+        &["--radius", "1e300", "x.glb"],
+        d,
+        &["--radius 1e300 is outside"],
+    );
+    assert!(!d.join("x.glb").exists());
+}
+
+/// One numeric flag: the arguments around its value (`{}`), how its refusal names it,
+/// the allowed range as printed and as numbers, and which value of the printed list
+/// (`a,b`) is the one refused.
+struct NumericFlag {
+    args: &'static [&'static str],
+    flag: &'static str,
+    range: &'static str,
+    lo: f64,
+    hi: f64,
+    index: usize,
+    sides: &'static [bool],
+}
+
+const BOTH: &[bool] = &[false, true];
+const LOW: &[bool] = &[false];
+const HIGH: &[bool] = &[true];
+
+fn numeric_flags() -> Vec<NumericFlag> {
+    let f = |args, flag, range, lo, hi, index, sides| NumericFlag {
+        args,
+        flag,
+        range,
+        lo,
+        hi,
+        index,
+        sides,
+    };
+    vec![
+        f(
+            &["--radius", "{}", "x.glb"],
+            "--radius",
+            "0.001 ≤ radius ≤ 1e7",
+            0.001,
+            1e7,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--turbidity", "{}", "x.glb"],
+            "--turbidity",
+            "1.7 ≤ T ≤ 10",
+            1.7,
+            10.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--exposure", "{}", "x.glb"],
+            "--exposure",
+            "-20 ≤ EV ≤ 20",
+            -20.0,
+            20.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--max-error", "{}", "x.glb"],
+            "--max-error",
+            "0.1 ≤ ΔE00 ≤ 50",
+            0.1,
+            50.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--sun", "{},0", "x.glb"],
+            "--sun (zenith angle THETA, degrees)",
+            "0 ≤ θs ≤ 90",
+            0.0,
+            90.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--sun", "30,{}", "x.glb"],
+            "--sun (azimuth PHI, degrees)",
+            "-360 ≤ φs ≤ 360",
+            -360.0,
+            360.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--model", "hosek-wilkie", "--ground-albedo", "{}", "x.glb"],
+            "--ground-albedo",
+            "0 ≤ ρ ≤ 1",
+            0.0,
+            1.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--model", "physical", "--altitude", "{}", "x.glb"],
+            "--altitude",
+            "0 ≤ altitude ≤ 50000",
+            0.0,
+            50000.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--model", "physical", "--ozone", "{}", "x.glb"],
+            "--ozone",
+            "0 ≤ ozone ≤ 1000",
+            0.0,
+            1000.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &[
+                "--terrain",
+                "--terrain-height",
+                "0,1",
+                "--terrain-size",
+                "{}",
+                "x.glb",
+            ],
+            "--terrain-size",
+            "0.01 ≤ size ≤ 1.414e7",
+            0.01,
+            1.414e7,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--terrain", "--terrain-height", "{},0", "x.glb"],
+            "--terrain-height",
+            "-1000 ≤ h_min ≤ h_max ≤ 10000",
+            -1000.0,
+            10000.0,
+            0,
+            LOW,
+        ),
+        f(
+            &["--terrain", "--terrain-height", "0,{}", "x.glb"],
+            "--terrain-height",
+            "-1000 ≤ h_min ≤ h_max ≤ 10000",
+            -1000.0,
+            10000.0,
+            1,
+            HIGH,
+        ),
+        f(
+            &[
+                "timelapse",
+                "--lon",
+                "0",
+                "--date",
+                "2020-03-20",
+                "--utc-offset",
+                "Z",
+                "--lat",
+                "{}",
+            ],
+            "--lat",
+            "-90 to 90",
+            -90.0,
+            90.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &[
+                "timelapse",
+                "--lat",
+                "0",
+                "--date",
+                "2020-03-20",
+                "--utc-offset",
+                "Z",
+                "--lon",
+                "{}",
+            ],
+            "--lon",
+            "-180 to 180",
+            -180.0,
+            180.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &[
+                "timelapse",
+                "--lat",
+                "0",
+                "--lon",
+                "0",
+                "--date",
+                "2020-03-20",
+                "--utc-offset",
+                "Z",
+                "--elevation",
+                "{}",
+            ],
+            "--elevation",
+            "-1000 to 10000",
+            -1000.0,
+            10000.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &[
+                "timelapse",
+                "--lat",
+                "0",
+                "--lon",
+                "0",
+                "--date",
+                "2020-03-20",
+                "--utc-offset",
+                "Z",
+                "--step",
+                "{}",
+            ],
+            "--step",
+            "1 s to 24 h",
+            1.0,
+            86400.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &[
+                "timelapse",
+                "--lat",
+                "0",
+                "--lon",
+                "0",
+                "--date",
+                "2020-03-20",
+                "--utc-offset",
+                "Z",
+                "--step",
+                "1h",
+                "--animate",
+                "a.glb",
+                "--animate-rate",
+                "{}",
+            ],
+            "--animate-rate",
+            "0.01 to 3600",
+            0.01,
+            3600.0,
+            0,
+            BOTH,
+        ),
+    ]
+}
+
+/// A value just outside `bound` (below it when `low`): a few ulps, or a relative step
+/// of `m` × 10^-`e` (always relative to at least 1, so a zero bound is left by a
+/// normal number).
+fn just_outside(bound: f64, low: bool, ulps: Option<u32>, m: f64, e: i32) -> f64 {
+    match ulps {
+        Some(k) if bound != 0.0 => {
+            let mut v = bound;
+            for _ in 0..k {
+                v = if low { v.next_down() } else { v.next_up() };
+            }
+            v
+        }
+        _ => {
+            let step = bound.abs().max(1.0) * m * 10f64.powi(-e);
+            if low {
+                bound - step
+            } else {
+                bound + step
+            }
+        }
+    }
+}
+
+#[test]
+fn every_numeric_flag_prints_a_refused_value_outside_its_printed_range() {
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, RngSeed, TestRunner};
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for nf in numeric_flags() {
+        let mut runner = TestRunner::new(Config {
+            cases: 12,
+            rng_seed: RngSeed::Fixed(0x5EED_0016),
+            failure_persistence: None,
+            ..Config::default()
+        });
+        let strategy = (
+            proptest::sample::select(nf.sides.to_vec()),
+            proptest::option::of(1u32..=3),
+            1.0f64..10.0,
+            1i32..=15,
+        );
+        let result = runner.run(&strategy, |(high, ulps, m, e)| {
+            let bound = if high { nf.hi } else { nf.lo };
+            let v = just_outside(bound, !high, ulps, m, e);
+            prop_assume!(v < nf.lo || v > nf.hi);
+            let typed = v.to_string();
+            let args: Vec<String> = nf.args.iter().map(|a| a.replace("{}", &typed)).collect();
+            let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+            let o = domegen(&refs, d);
+            let e = err(&o);
+            prop_assert_eq!(o.status.code(), Some(2), "{:?}: {}", refs, e);
+            prop_assert!(e.contains(nf.flag), "{:?}: no {}: {}", refs, nf.flag, e);
+            prop_assert!(
+                e.contains(nf.range),
+                "{:?}: no range {}: {}",
+                refs,
+                nf.range,
+                e
+            );
+            let shown = printed_value(&e, nf.index);
+            prop_assert!(
+                shown < nf.lo || shown > nf.hi,
+                "{:?}: printed {} inside {}: {}",
+                refs,
+                shown,
+                nf.range,
+                e
+            );
+            Ok(())
+        });
+        if let Err(e) = result {
+            panic!("{}: {e}", nf.flag);
+        }
+    }
+    assert!(!d.join("x.glb").exists());
+    assert!(!d.join("a.glb").exists());
+}

@@ -71,7 +71,9 @@ impl MaxError {
         if !(MAX_ERROR_RANGE.0..=MAX_ERROR_RANGE.1).contains(&delta_e00) {
             return Err(ParameterError::new(
                 Parameter::MaxError,
-                delta_e00,
+                crate::error::shown_outside(delta_e00, |v| {
+                    (MAX_ERROR_RANGE.0..=MAX_ERROR_RANGE.1).contains(&v)
+                }),
                 "0.1 ≤ ΔE00 ≤ 50",
                 "below 0.1 the f32 colours themselves differ; above 50 any dome meets it",
             ));
@@ -452,7 +454,7 @@ pub(crate) fn refuse_texture(
     if settings.texture.is_some() {
         return Err(ParameterError::new(
             Parameter::MaxError,
-            bound.get(),
+            crate::error::shown(bound.get()),
             "--max-error without --texture",
             "a texture is evaluated per texel; --max-error chooses where vertex colours are",
         )
@@ -505,7 +507,7 @@ pub fn write_dome(
 pub fn not_met(bound: MaxError, what: &str) -> ParameterError {
     ParameterError::new(
         Parameter::MaxError,
-        bound.get(),
+        crate::error::shown(bound.get()),
         "a bound that 2048 segments can meet",
         format!("no dome up to 2048 segments meets it for {what}"),
     )

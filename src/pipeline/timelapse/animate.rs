@@ -89,7 +89,7 @@ pub fn check_rate(rate_s_per_hour: f64) -> Result<(), ParameterError> {
     if !(lo..=hi).contains(&rate_s_per_hour) {
         return Err(ParameterError::new(
             Parameter::AnimateRate,
-            crate::error::shown(rate_s_per_hour),
+            crate::error::shown_outside(rate_s_per_hour, |r| (lo..=hi).contains(&r)),
             "0.01 to 3600 s of animation per hour of sky time",
             "from a day in a quarter of a second to real time",
         ));

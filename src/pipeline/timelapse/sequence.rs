@@ -87,7 +87,7 @@ impl Sequence {
         if !(1.0..=86_400.0).contains(&step_s) {
             return Err(bad(
                 Parameter::Step,
-                step_s,
+                crate::error::shown_outside(step_s, |s| (1.0..=86_400.0).contains(&s)),
                 "1 s to 24 h",
                 "at least one frame per day and at most one per second",
             ));
@@ -103,7 +103,7 @@ impl Sequence {
         if count > FRAMES_MAX {
             return Err(bad(
                 Parameter::Step,
-                step_s,
+                crate::error::shown(step_s),
                 "at most 100000 frames per sequence",
                 "use a longer step or a shorter span",
             ));
