@@ -1253,3 +1253,47 @@ fn every_numeric_flag_prints_a_refused_value_outside_its_printed_range() {
     assert!(!d.join("x.glb").exists());
     assert!(!d.join("a.glb").exists());
 }
+
+#[test]
+fn dates_outside_the_supported_years_say_which_years() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for (date, needles) in [
+        (
+            "9999-12-31",
+            &["--date 9999-12-31", "years 1583 to 5999", "SPA"][..],
+        ),
+        (
+            "1582-12-31",
+            &["--date 1582-12-31", "years 1583 to 5999", "Gregorian"][..],
+        ),
+        (
+            "2023-02-29",
+            &["--date 2023-02-29", "that day does not exist"][..],
+        ),
+        (
+            "2023-13-01",
+            &["--date 2023-13-01", "months run from 01 to 12"][..],
+        ),
+        ("23-1-1", &["--date 23-1-1", "four-digit year"][..]),
+    ] {
+        let mut a = tl(&[]);
+        a[6] = date;
+        let e = refused(&a, d, needles);
+        assert!(!e.contains("must be a calendar date"), "{date}: {e}");
+    }
+    // A local date inside the years whose frames are not, in UTC.
+    let mut a = tl(&[]);
+    a[6] = "5999-12-31";
+    a[8] = "-18:00";
+    refused(&a, d, &["--date 5999-12-31", "in UTC"]);
+    // The ends of the range are accepted.
+    for date in ["1583-01-01", "5999-12-31"] {
+        let out = d.join(date);
+        let out = out.to_str().unwrap();
+        let mut a = tl(&["--start", "12:00", "--end", "12:00", "--out-dir", out]);
+        a[6] = date;
+        let o = domegen(&a, d);
+        assert!(o.status.success(), "{date}: {}", err(&o));
+    }
+}

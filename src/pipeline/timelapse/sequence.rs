@@ -64,14 +64,9 @@ impl Sequence {
         step_s: f64,
         utc_offset_minutes: i32,
     ) -> Result<Self, ParameterError> {
-        let (y, mo, d) = UtcDateTime::parse_date(date).map_err(|_| {
-            bad(
-                Parameter::Date,
-                date,
-                "YYYY-MM-DD, years 1583 to 5999",
-                "the date must be a calendar date",
-            )
-        })?;
+        // Its own refusal says what is wrong: the form, the month, the day, or the
+        // supported years.
+        let (y, mo, d) = UtcDateTime::parse_date(date)?;
         let parse_time = |t: &str, p: Parameter| {
             UtcDateTime::parse_time(t).map_err(|_| {
                 bad(
@@ -115,7 +110,7 @@ impl Sequence {
                         Parameter::Date,
                         date,
                         "YYYY-MM-DD, years 1583 to 5999",
-                        "the sequence leaves the supported years",
+                        "the sequence's frames leave the supported years in UTC (local time minus the UTC offset)",
                     )
                 })?;
                 Ok(FrameTime {
