@@ -210,6 +210,25 @@ fn check_memory(
     }
 }
 
+/// An output path's refusal phrased for the command line: named by its flag
+/// (`--preview p.png is ...`), `outputs` pairing each flag with its path.
+fn output_usage(e: &Error, outputs: &[(&str, &std::path::Path)]) -> String {
+    match e {
+        Error::OutputPath { path, why } => match outputs.iter().find(|o| o.1 == path) {
+            Some((flag, _)) => {
+                let sep = if why.starts_with("is ") || why.starts_with("names ") {
+                    " "
+                } else {
+                    ": "
+                };
+                format!("{flag} {}{sep}{why}", path.display())
+            }
+            None => describe(e),
+        },
+        other => describe(other),
+    }
+}
+
 /// An error phrased for the command line.
 pub fn describe(e: &Error) -> String {
     match e {
@@ -350,13 +369,22 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
             "--preview-size has no effect without --preview: give --preview FILE.png".into(),
         );
     }
-    // Path kinds and duplicates first (their messages say more), then extensions.
+    // Path kinds, duplicates and inputs first (their messages say more), then
+    // extensions.
     {
-        let mut paths: Vec<&std::path::Path> = vec![&raw.output];
-        paths.extend(raw.preview.as_deref());
-        paths.extend(raw.env.as_deref());
-        paths.extend(raw.osgt.as_deref());
-        domegen::export::stage::plan(&paths).map_err(|e| describe(&e))?;
+        let mut outputs: Vec<(&str, &std::path::Path)> = vec![("the output", &raw.output)];
+        outputs.extend(raw.preview.as_deref().map(|p| ("--preview", p)));
+        outputs.extend(raw.env.as_deref().map(|p| ("--env", p)));
+        outputs.extend(raw.osgt.as_deref().map(|p| ("--osgt", p)));
+        let inputs: Vec<(&str, &std::path::Path)> = raw
+            .heightmap
+            .as_deref()
+            .map(|p| ("--heightmap", p))
+            .into_iter()
+            .collect();
+        let paths: Vec<&std::path::Path> = outputs.iter().map(|o| o.1).collect();
+        domegen::export::stage::plan_with_inputs(&paths, &inputs)
+            .map_err(|e| output_usage(&e, &outputs))?;
     }
     check_extension("the output", &raw.output, &["glb"])?;
     if let Some(p) = &raw.preview {

@@ -393,3 +393,54 @@ fn backup_of(target: &Path) -> Result<tempfile::TempPath, Error> {
             source,
         })
 }
+
+/// An input file's identity, as [`identity`] gives an output's: its canonical path
+/// (symlinks resolved) and, where it exists, device and inode.
+fn input_identity(path: &Path) -> (PathBuf, Option<(u64, u64)>) {
+    let canonical = std::fs::canonicalize(path).unwrap_or_else(|_| {
+        let dir = parent_dir(path);
+        let dir = std::fs::canonicalize(&dir).unwrap_or(dir);
+        dir.join(path.file_name().unwrap_or_default())
+    });
+    #[cfg(unix)]
+    let inode = {
+        use std::os::unix::fs::MetadataExt;
+        std::fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
+    };
+    #[cfg(not(unix))]
+    let inode = None;
+    (canonical, inode)
+}
+
+/// Checks that no output of a run is one of the files it reads: an output never
+/// replaces an input. The same file is found as [`plan`] finds an output named twice:
+/// by canonical path (through symlinks and `..`) and by device + inode (hard links).
+/// `inputs` pairs each input with what reads it (`--heightmap` on the command line,
+/// `heightmap` in the library), for the message, which names the output's path.
+pub fn check_inputs(targets: &[Target], inputs: &[(&str, &Path)]) -> Result<(), Error> {
+    for (what, input) in inputs {
+        let (path, inode) = input_identity(input);
+        for t in targets {
+            let (out_path, out_inode) = identity(t);
+            if out_path == path || (inode.is_some() && out_inode == inode) {
+                let named = if t.given == *input {
+                    String::new()
+                } else {
+                    format!(" {} (the same file)", input.display())
+                };
+                return Err(bad(
+                    &t.given,
+                    format!("is the {what} input{named}; an output never replaces an input"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// [`plan`] for a run that also reads `inputs` (see [`check_inputs`]).
+pub fn plan_with_inputs(paths: &[&Path], inputs: &[(&str, &Path)]) -> Result<Vec<Target>, Error> {
+    let targets = plan(paths)?;
+    check_inputs(&targets, inputs)?;
+    Ok(targets)
+}

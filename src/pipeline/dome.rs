@@ -430,6 +430,19 @@ pub struct Extras {
     pub sun_disc: bool,
 }
 
+impl Extras {
+    /// The files the run reads, with what reads them: no output may replace one
+    /// ([`stage::check_inputs`]).
+    pub fn inputs(&self) -> Vec<(&'static str, &Path)> {
+        match self.terrain.as_ref().map(|t| t.spec.source()) {
+            Some(crate::geometry::terrain::TerrainSource::Heightmap(p)) => {
+                vec![("heightmap", p.as_path())]
+            }
+            _ => Vec::new(),
+        }
+    }
+}
+
 /// Generates one dome file (and optionally its preview); see [`generate_with`].
 pub fn generate(
     sky: &dyn SkyModel,
@@ -488,7 +501,7 @@ pub fn generate_on(
     paths.extend(outputs.preview.as_ref().map(|p| p.path.as_path()));
     paths.extend(outputs.environment.as_ref().map(|e| e.path.as_path()));
     paths.extend(outputs.osgt.as_deref());
-    let planned = stage::plan(&paths)?;
+    let planned = stage::plan_with_inputs(&paths, &outputs.inputs())?;
     let _locks = lock_folders(&planned)?;
     let mut targets = planned.into_iter();
     let dome_target = targets.next().expect("the dome's target");

@@ -1297,3 +1297,82 @@ fn dates_outside_the_supported_years_say_which_years() {
         assert!(o.status.success(), "{date}: {}", err(&o));
     }
 }
+
+/// A small valid 8-bit greyscale heightmap PNG at `path`; returns its bytes.
+fn heightmap_png(path: &Path) -> Vec<u8> {
+    image::GrayImage::from_fn(9, 9, |c, r| image::Luma([(r * 9 + c) as u8 * 3]))
+        .save_with_format(path, image::ImageFormat::Png)
+        .unwrap();
+    std::fs::read(path).unwrap()
+}
+
+/// An input is never replaced by an output, however it is named.
+#[test]
+fn an_output_never_replaces_an_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let png = heightmap_png(&d.join("h.png"));
+    std::fs::write(d.join("hm.glb"), &png).unwrap();
+    std::os::unix::fs::symlink("h.png", d.join("link.png")).unwrap();
+    std::fs::create_dir(d.join("sub")).unwrap();
+    std::fs::hard_link(d.join("h.png"), d.join("sub/hard.hdr")).unwrap();
+    let abs = d.join("h.png").display().to_string();
+    let abs_needle = format!("--osgt {abs} is the --heightmap input");
+    let terrain = ["--terrain-size", "600", "--terrain-height", "0,50"];
+    let cases: Vec<(Vec<&str>, Vec<&str>)> = vec![
+        (
+            vec!["--heightmap", "h.png", "--preview", "h.png", "sky.glb"],
+            vec![
+                "--preview h.png is the --heightmap input",
+                "an output never replaces an input",
+            ],
+        ),
+        // Through a symlink, either way round.
+        (
+            vec!["--heightmap", "h.png", "--preview", "link.png", "sky.glb"],
+            vec!["--preview link.png is the --heightmap input"],
+        ),
+        (
+            vec!["--heightmap", "link.png", "--preview", "./h.png", "sky.glb"],
+            vec!["--preview ./h.png is the --heightmap input"],
+        ),
+        // The positional output.
+        (
+            vec!["--heightmap", "hm.glb", "hm.glb"],
+            vec!["the output hm.glb is the --heightmap input"],
+        ),
+        (
+            vec!["--heightmap", "h.png", "sub/../h.png"],
+            vec!["is the --heightmap input"],
+        ),
+        // A hard link (device + inode) and an absolute path.
+        (
+            vec!["--heightmap", "h.png", "--env", "sub/hard.hdr", "sky.glb"],
+            vec!["--env sub/hard.hdr is the --heightmap input"],
+        ),
+        (
+            vec!["--heightmap", "sub/hard.hdr", "--osgt", &abs, "sky.glb"],
+            vec![&abs_needle],
+        ),
+    ];
+    for (args, needles) in &cases {
+        let mut a = args.clone();
+        a.extend(terrain);
+        let e = refused(&a, d, needles);
+        assert!(e.contains("h.png") || e.contains("hm.glb"), "{e}");
+        assert_eq!(std::fs::read(d.join("h.png")).unwrap(), png, "{a:?}");
+        assert_eq!(std::fs::read(d.join("hm.glb")).unwrap(), png, "{a:?}");
+        assert!(std::fs::symlink_metadata(d.join("link.png"))
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert!(!d.join("sky.glb").exists(), "{a:?}: nothing written");
+        assert!(temp_files(d).is_empty(), "{a:?}");
+    }
+    // A heightmap beside its outputs is fine.
+    let mut ok = vec!["--heightmap", "link.png", "--preview", "p.png", "sky.glb"];
+    ok.extend(terrain);
+    let o = domegen(&ok, d);
+    assert!(o.status.success(), "{}", err(&o));
+    assert_eq!(std::fs::read(d.join("h.png")).unwrap(), png);
+}

@@ -1218,3 +1218,60 @@ fn perspective_view_shows_baked_terrain_below_and_the_dome_above() {
         );
     }
 }
+
+/// The library refuses, like the CLI, an output that is the heightmap it reads: by
+/// path, through a symlink, or as a hard link; the heightmap is left as it was.
+#[test]
+fn no_output_of_a_dome_replaces_its_heightmap() {
+    use domegen::bake::ColourEncoding;
+    use domegen::pipeline::dome::TerrainRequest;
+    use domegen::pipeline::dome::{generate_with, DomeSettings, Extras, PreviewRequest};
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let img = image::GrayImage::from_fn(9, 9, |c, r| image::Luma([(r * 9 + c) as u8]));
+    let hm = write_png(d, "h.png", img.into());
+    let bytes = std::fs::read(&hm).unwrap();
+    std::os::unix::fs::symlink("h.png", d.join("link.png")).unwrap();
+    std::fs::hard_link(&hm, d.join("hard.png")).unwrap();
+    let sky = Preetham1999::new(3.0, sun_from_degrees(40.0, 120.0)).unwrap();
+    let settings = DomeSettings {
+        dome: DomeSpec::new(8, None, 500.0, false).unwrap(),
+        texture: None,
+        colour_encoding: ColourEncoding::Float,
+        tonemap: Tonemap::Seed,
+        exposure_ev: 0.0,
+        precision: Precision::F32,
+    };
+    let extras = |preview: Option<&str>| Extras {
+        preview: preview.map(|p| PreviewRequest {
+            path: d.join(p),
+            side: 64,
+        }),
+        terrain: Some(TerrainRequest {
+            spec: spec_for(&hm, 300.0, [0.0, 20.0], 1),
+            eye: None,
+            albedo: Default::default(),
+            aerial_perspective: true,
+            view_heading: 0.0,
+        }),
+        ..Extras::default()
+    };
+    for (dome, preview) in [
+        ("h.png", None),
+        ("sky.glb", Some("h.png")),
+        ("sky.glb", Some("link.png")),
+        ("hard.png", None),
+    ] {
+        let e = generate_with(&sky, &settings, &d.join(dome), &extras(preview)).unwrap_err();
+        let msg = e.to_string();
+        assert!(e.is_usage(), "{msg}");
+        assert!(
+            msg.contains("is the heightmap input") && msg.contains("never replaces an input"),
+            "{dome} {preview:?}: {msg}"
+        );
+        assert_eq!(std::fs::read(&hm).unwrap(), bytes, "{dome} {preview:?}");
+        assert!(!d.join("sky.glb").exists());
+    }
+    generate_with(&sky, &settings, &d.join("sky.glb"), &extras(Some("p.png"))).unwrap();
+    assert_eq!(std::fs::read(&hm).unwrap(), bytes);
+}

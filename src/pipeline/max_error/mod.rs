@@ -481,7 +481,7 @@ pub fn write_dome(
     paths.extend(outputs.preview.as_ref().map(|p| p.path.as_path()));
     paths.extend(outputs.environment.as_ref().map(|e| e.path.as_path()));
     paths.extend(outputs.osgt.as_deref());
-    crate::export::stage::plan(&paths)?;
+    crate::export::stage::plan_with_inputs(&paths, &outputs.inputs())?;
     let t = cheapest(
         &[sky],
         settings.display(),
