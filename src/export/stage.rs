@@ -79,6 +79,7 @@ pub fn check_output_path(path: &Path) -> Result<Target, Error> {
         Some(n) => n,
         None => return Err(bad(path, "has no file name")),
     };
+    check_length(path).map_err(|why| bad(path, why))?;
     if name.len() > FILE_NAME_MAX {
         return Err(bad(
             path,
@@ -150,6 +151,8 @@ pub fn check_output_path(path: &Path) -> Result<Target, Error> {
         }
         Ok(_) => {}
     }
+    check_length(&resolved).map_err(|why| bad(path, why))?;
+    check_staged_length(&dir).map_err(|why| bad(path, why))?;
     Ok(Target {
         given: path.to_path_buf(),
         resolved,
@@ -443,4 +446,105 @@ pub fn plan_with_inputs(paths: &[&Path], inputs: &[(&str, &Path)]) -> Result<Vec
     let targets = plan(paths)?;
     check_inputs(&targets, inputs)?;
     Ok(targets)
+}
+
+/// Longest path a system call takes, bytes, counting the terminating NUL: the
+/// platform's `PATH_MAX` (4096 on Linux, 1024 on macOS). A path may have at most
+/// `PATH_MAX - 1` bytes.
+#[cfg(unix)]
+pub const PATH_MAX: usize = libc::PATH_MAX as usize;
+/// Longest path a system call takes, counting the terminating NUL: Windows'
+/// extended-length limit (in UTF-16 units; checked here in bytes, which is stricter).
+#[cfg(not(unix))]
+pub const PATH_MAX: usize = 32_767;
+
+/// Random characters in a temporary file's name: `tempfile`'s default, which
+/// [`StagedFile`] and the backups of [`Transaction::commit`] use.
+pub const TEMP_RANDOM_LEN: usize = 6;
+
+/// Length of the longest name domegen creates beside an output: its temporary file
+/// `.domegen-XXXXXX.part` (the backups `.domegen-XXXXXX.bak` and the folder lock
+/// `.domegen.lock` are shorter).
+pub const STAGED_NAME_LEN: usize = TEMP_PREFIX.len() + TEMP_RANDOM_LEN + TEMP_SUFFIX.len();
+
+/// Refuses a path the system would refuse (`ENAMETOOLONG`), so that a long path fails
+/// before any work rather than at the final rename.
+fn check_length(path: &Path) -> Result<(), String> {
+    let len = path.as_os_str().len();
+    if len < PATH_MAX {
+        return Ok(());
+    }
+    Err(format!(
+        "the path is {len} bytes long; at most {} bytes are allowed (the system's \
+         PATH_MAX is {PATH_MAX} with the terminating NUL): use a shorter folder or name",
+        PATH_MAX - 1
+    ))
+}
+
+/// Refuses a folder in which the temporary file staged beside an output would have a
+/// path the system refuses: `tempfile` makes its path absolute (the current folder
+/// joined with `dir` as given), and the folder lock is taken in the canonical folder,
+/// so both must leave room for [`STAGED_NAME_LEN`] bytes.
+fn check_staged_length(dir: &Path) -> Result<(), String> {
+    let absolute = if dir.is_absolute() {
+        dir.to_path_buf()
+    } else {
+        std::env::current_dir()
+            .map_err(|e| format!("cannot read the current folder: {e}"))?
+            .join(dir)
+    };
+    let canonical = std::fs::canonicalize(dir).ok();
+    let folder = canonical
+        .iter()
+        .chain([&absolute])
+        .map(|p| p.as_os_str().len())
+        .max()
+        .unwrap_or(0);
+    let staged = folder + 1 + STAGED_NAME_LEN;
+    if staged < PATH_MAX {
+        return Ok(());
+    }
+    Err(format!(
+        "the temporary file staged beside it ({TEMP_PREFIX}{}{TEMP_SUFFIX}, in the same \
+         folder) would be {staged} bytes long as a full path; at most {} bytes are \
+         allowed (the system's PATH_MAX is {PATH_MAX} with the terminating NUL): use a \
+         shorter folder",
+        "X".repeat(TEMP_RANDOM_LEN),
+        PATH_MAX - 1
+    ))
+}
+
+#[cfg(test)]
+mod length_tests {
+    use super::*;
+
+    /// The temporary file really has the name length the path check reserves room for.
+    #[test]
+    fn staged_names_are_as_long_as_the_check_assumes() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = check_output_path(&dir.path().join("x.glb")).unwrap();
+        let staged = StagedFile::write(&target, b"x", false).unwrap();
+        let name = staged.temp.path().file_name().unwrap().to_str().unwrap();
+        assert!(
+            name.starts_with(TEMP_PREFIX) && name.ends_with(TEMP_SUFFIX),
+            "{name}"
+        );
+        assert_eq!(name.len(), STAGED_NAME_LEN, "{name}");
+        assert_eq!(STAGED_NAME_LEN, ".domegen-XXXXXX.part".len());
+        let backup = backup_of(staged.temp.path()).unwrap();
+        assert!(backup.file_name().unwrap().len() <= STAGED_NAME_LEN);
+        assert!(crate::export::lock::LOCK_NAME.len() <= STAGED_NAME_LEN);
+    }
+
+    /// A path of `PATH_MAX - 1` bytes is accepted, one of `PATH_MAX` refused.
+    #[test]
+    fn the_limit_is_path_max_with_its_nul() {
+        let ok = PathBuf::from(format!("/{}", "a".repeat(PATH_MAX - 2)));
+        assert_eq!(ok.as_os_str().len(), PATH_MAX - 1);
+        assert!(check_length(&ok).is_ok());
+        let long = PathBuf::from(format!("/{}", "a".repeat(PATH_MAX - 1)));
+        let why = check_length(&long).unwrap_err();
+        assert!(why.contains(&format!("{PATH_MAX} bytes long")), "{why}");
+        assert!(why.contains(&format!("at most {}", PATH_MAX - 1)), "{why}");
+    }
 }

@@ -1376,3 +1376,95 @@ fn an_output_never_replaces_an_input() {
     assert!(o.status.success(), "{}", err(&o));
     assert_eq!(std::fs::read(d.join("h.png")).unwrap(), png);
 }
+
+/// Linux's `PATH_MAX`: the longest path a system call takes, with its NUL.
+const PATH_MAX: usize = 4096;
+
+/// A folder under `d` whose path relative to `d` is at least `len` bytes, built from
+/// components of at most 200 bytes; returns that relative path.
+fn deep_folder(d: &Path, len: usize) -> String {
+    let mut rel = String::new();
+    while rel.len() < len {
+        let want = (len - rel.len()).saturating_sub(1).clamp(1, 200);
+        if !rel.is_empty() {
+            rel.push('/');
+        }
+        rel.push_str(&"d".repeat(want));
+        std::fs::create_dir(d.join(&rel)).unwrap();
+    }
+    rel
+}
+
+/// Paths longer than the system takes are refused before any work: the output's own
+/// path, and the temporary file staged beside it (whose path is absolute).
+#[test]
+fn paths_longer_than_path_max_are_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = std::fs::canonicalize(dir.path()).unwrap();
+    let base = d.display().to_string().len() + 1;
+    let temp_name = ".domegen-XXXXXX.part".len();
+    // The temporary file fits beside the output, the output's own path does not: this
+    // used to fail only at the final rename, after all the work.
+    let folder = deep_folder(&d, PATH_MAX - 240 - base);
+    let name = format!("{}.glb", "n".repeat(240));
+    let out = format!("{}/{folder}/{name}", d.display());
+    assert!(out.len() >= PATH_MAX);
+    assert!(base + folder.len() + 1 + temp_name < PATH_MAX);
+    let e = refused(
+        &["--texture", "2048x512", &out],
+        &d,
+        &[
+            &format!("the path is {} bytes long", out.len()),
+            "at most 4095 bytes",
+            "PATH_MAX",
+        ],
+    );
+    assert!(!e.contains("renaming"), "{e}");
+    // The output fits, the temporary file staged beside it does not.
+    let tight = deep_folder(&d.join(&folder), PATH_MAX - base - folder.len() - 1 - 12);
+    let short = format!("{folder}/{tight}/s.glb");
+    let full = base + folder.len() + 1 + tight.len();
+    assert!(base + short.len() < PATH_MAX);
+    assert!(full + 1 + temp_name >= PATH_MAX);
+    let e = refused(
+        &["--segments", "8", &short],
+        &d,
+        &[
+            "the temporary file",
+            ".domegen-XXXXXX.part",
+            &format!("{} bytes long", full + 1 + temp_name),
+            "at most 4095 bytes",
+        ],
+    );
+    assert!(!e.contains("lock"), "{e}");
+    // A preview is checked like the dome, and named by its flag.
+    refused(
+        &[
+            "--segments",
+            "8",
+            "--preview",
+            &out.replace(".glb", ".png"),
+            "x.glb",
+        ],
+        &d,
+        &["--preview /", "at most 4095 bytes"],
+    );
+    assert!(!d.join("x.glb").exists());
+    // What the system takes is accepted: a path of 4095 bytes, and a short relative
+    // path in a deep current folder (only the temporary file's path is absolute).
+    let keep = PATH_MAX - 1 - base - folder.len() - 1;
+    let fits = format!("{}/{folder}/{}", d.display(), &name[name.len() - keep..]);
+    assert_eq!(fits.len(), PATH_MAX - 1);
+    let o = domegen(&["--segments", "8", &fits], &d);
+    assert!(o.status.success(), "{}", err(&o));
+    let o = domegen(&["--segments", "8", &name], &d.join(&folder));
+    assert!(o.status.success(), "{}", err(&o));
+    // (Its absolute path is too long to name, so it is found by listing the folder.)
+    let listed: Vec<String> = std::fs::read_dir(d.join(&folder))
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(listed.contains(&name), "{listed:?}");
+    assert!(temp_files(&d.join(&folder)).is_empty());
+}
