@@ -87,27 +87,48 @@ impl SimdPath {
             .collect()
     }
 
-    /// The path the kernels take (decided once): the one named by the environment
-    /// variable `DOMEGEN_SIMD` (`avx512`, `avx2+fma`, `sse2`, …) if this CPU has it, else
-    /// the fastest this CPU has in [`SimdPath::PREFERENCE`] order.
+    /// The path the kernels take (decided once): the one given to [`set_override`]
+    /// before the first kernel ran, else the fastest this CPU has in
+    /// [`SimdPath::PREFERENCE`] order. (The library reads no environment variable; the
+    /// `domegen` command passes its `DOMEGEN_SIMD` to [`set_override`].)
     pub fn detected() -> SimdPath {
-        static DETECTED: OnceLock<SimdPath> = OnceLock::new();
-        *DETECTED.get_or_init(|| {
-            let asked = std::env::var("DOMEGEN_SIMD").ok();
-            Self::ALL
+        *CHOSEN.get_or_init(|| {
+            Self::PREFERENCE
                 .iter()
                 .copied()
-                .find(|p| asked.as_deref() == Some(p.name()) && p.is_available())
-                .or_else(|| Self::PREFERENCE.iter().copied().find(|p| p.is_available()))
+                .find(|p| p.is_available())
                 .unwrap_or(SimdPath::Scalar)
         })
+    }
+
+    /// The path named `name` ([`SimdPath::name`]: `avx512`, `avx2+fma`, `sse2`, `neon`,
+    /// `scalar`), whether or not this CPU can run it.
+    pub fn from_name(name: &str) -> Option<SimdPath> {
+        Self::ALL.iter().copied().find(|p| p.name() == name)
+    }
+
+    /// The path named `name` if this CPU can run it; else an error naming the value
+    /// and the paths this CPU has.
+    pub fn parse(name: &str) -> Result<SimdPath, SimdError> {
+        match Self::from_name(name) {
+            Some(p) if p.is_available() => Ok(p),
+            Some(_) => Err(SimdError::Unavailable {
+                name: name.to_string(),
+                available: available_names(),
+            }),
+            None => Err(SimdError::Unknown {
+                name: name.to_string(),
+                available: available_names(),
+            }),
+        }
     }
 
     /// The default order of preference: the widest path first. (Before the AVX-512
     /// interleave used compile-time index tables it rebuilt them on every block, and the
     /// AVX-512 Preetham kernel ran slower than the AVX2 one; since, it is 1.3–1.4× the
-    /// AVX2 path on the Xeon of `examples/throughput.rs`.) `DOMEGEN_SIMD=avx2+fma`
-    /// selects AVX2 on CPUs where 512-bit vectors cost more than they bring.
+    /// AVX2 path on the Xeon of `examples/throughput.rs`.) [`set_override`] (the CLI's
+    /// `DOMEGEN_SIMD=avx2+fma`) selects AVX2 on CPUs where 512-bit vectors cost more
+    /// than they bring.
     pub const PREFERENCE: &'static [SimdPath] = &[
         SimdPath::Avx512,
         SimdPath::Avx2Fma,
@@ -115,6 +136,77 @@ impl SimdPath {
         SimdPath::Neon,
         SimdPath::Scalar,
     ];
+}
+
+/// The path of every f32 kernel: set once, by [`set_override`] or by the first
+/// [`SimdPath::detected`].
+static CHOSEN: OnceLock<SimdPath> = OnceLock::new();
+
+/// The names of the paths this CPU has, widest first, comma-separated.
+fn available_names() -> String {
+    SimdPath::available()
+        .iter()
+        .map(|p| p.name())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// A SIMD path that cannot be taken.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SimdError {
+    /// No path has that name.
+    #[error(
+        "'{name}' is not the name of a SIMD path (avx512, avx2+fma, sse2, neon, scalar); \
+         this CPU has {available}"
+    )]
+    Unknown {
+        /// The name asked for.
+        name: String,
+        /// The paths this CPU has, comma-separated.
+        available: String,
+    },
+    /// The path exists but this CPU lacks its instructions.
+    #[error("'{name}' is a SIMD path this CPU cannot run; this CPU has {available}")]
+    Unavailable {
+        /// The name asked for.
+        name: String,
+        /// The paths this CPU has, comma-separated.
+        available: String,
+    },
+    /// The kernels already run on another path.
+    #[error(
+        "'{asked}' comes too late: the kernels already run on {chosen}; set the path \
+         before the first sky is evaluated"
+    )]
+    AlreadyChosen {
+        /// The name asked for.
+        asked: &'static str,
+        /// The path already taken.
+        chosen: &'static str,
+    },
+}
+
+/// Makes every f32 kernel take `path` instead of the fastest this CPU has (e.g.
+/// `avx2+fma` on CPUs where 512-bit vectors cost more than they bring). Call it before
+/// the first sky is evaluated: the path is decided once, and asking for another one
+/// afterwards is [`SimdError::AlreadyChosen`]. A path this CPU cannot run is
+/// [`SimdError::Unavailable`].
+pub fn set_override(path: SimdPath) -> Result<(), SimdError> {
+    if !path.is_available() {
+        return Err(SimdError::Unavailable {
+            name: path.name().to_string(),
+            available: available_names(),
+        });
+    }
+    let chosen = *CHOSEN.get_or_init(|| path);
+    if chosen == path {
+        Ok(())
+    } else {
+        Err(SimdError::AlreadyChosen {
+            asked: path.name(),
+            chosen: chosen.name(),
+        })
+    }
 }
 
 /// The name of the path the f32 kernels take on this machine ([`SimdPath::detected`]):
@@ -413,6 +505,34 @@ unsafe fn interleave3_avx512(planar: &[[f32; crate::math::LANES]; 3], flat: &mut
             let t = _mm512_permutex2var_ps(r, rg, g);
             let v = _mm512_mask_permutexvar_ps(t, mask, bi, b);
             _mm512_storeu_ps(flat.as_mut_ptr().add(48 * half + 16 * k), v);
+        }
+    }
+}
+
+#[cfg(test)]
+mod override_tests {
+    use super::*;
+
+    /// Names parse back to their paths; unknown names and paths this CPU lacks are
+    /// refused naming the value and the paths this CPU has.
+    #[test]
+    fn names_parse_and_bad_ones_name_the_paths_this_cpu_has() {
+        for &p in SimdPath::ALL {
+            assert_eq!(SimdPath::from_name(p.name()), Some(p));
+            match SimdPath::parse(p.name()) {
+                Ok(q) => assert!(q == p && p.is_available()),
+                Err(e) => {
+                    assert!(!p.is_available());
+                    assert!(matches!(e, SimdError::Unavailable { .. }), "{e}");
+                }
+            }
+        }
+        let have = available_names();
+        assert!(!have.is_empty());
+        for bad in ["avx3", "AVX2", " sse2", "", "sse2,avx2+fma"] {
+            let e = SimdPath::parse(bad).unwrap_err().to_string();
+            assert!(e.starts_with(&format!("'{bad}' is not the name")), "{e}");
+            assert!(e.ends_with(&format!("this CPU has {have}")), "{e}");
         }
     }
 }

@@ -283,8 +283,8 @@ pub struct DomeFlags {
     pub max_memory: Option<String>,
 
     /// Arithmetic of the sky evaluation: f32 (the vectorised kernel, within 2e-6 of f64
-    /// in linear RGB, on the fastest SIMD path the CPU has (avx2+fma, avx512, sse2;
-    /// DOMEGEN_SIMD=name overrides),
+    /// in linear RGB, on the fastest SIMD path the CPU has (avx512, avx2+fma, sse2;
+    /// DOMEGEN_SIMD=name takes that path, and is refused if this CPU lacks it),
     /// recorded as extras.simd) or f64 (the reference path, about 8x slower).
     #[arg(long, default_value = "f32", value_name = "PRECISION", value_parser = ["f32", "f64"])]
     pub precision: String,

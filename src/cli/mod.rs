@@ -505,12 +505,36 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
     })))
 }
 
-/// Parses and validates the process's arguments.
+/// Parses and validates the process's arguments (and `DOMEGEN_SIMD`).
 pub fn parse() -> Result<Job, Exit> {
     use clap::{CommandFactory, FromArgMatches};
     let m = RawArgs::command().try_get_matches().map_err(Exit::Clap)?;
     let raw = RawArgs::from_arg_matches(&m).map_err(Exit::Clap)?;
+    simd_override(std::env::var_os("DOMEGEN_SIMD")).map_err(Exit::Usage)?;
     validate(raw, &m).map_err(Exit::Usage)
+}
+
+/// `DOMEGEN_SIMD`: the SIMD path every f32 kernel takes, instead of the fastest this
+/// CPU has; unset or empty leaves the choice to the library. Any other value must name
+/// a path this CPU has.
+fn simd_override(value: Option<std::ffi::OsString>) -> Result<(), String> {
+    use domegen::simd::{set_override, SimdPath};
+    let Some(value) = value.filter(|v| !v.is_empty()) else {
+        return Ok(());
+    };
+    let name = value.to_str().ok_or_else(|| {
+        format!(
+            "DOMEGEN_SIMD {value:?} is not the name of a SIMD path (it is not UTF-8); this CPU has {}",
+            SimdPath::available()
+                .iter()
+                .map(|p| p.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    })?;
+    SimdPath::parse(name)
+        .and_then(set_override)
+        .map_err(|e| format!("DOMEGEN_SIMD {e}"))
 }
 
 /// Runs the job; returns the one line to print.

@@ -1468,3 +1468,51 @@ fn paths_longer_than_path_max_are_refused_before_any_work() {
     assert!(listed.contains(&name), "{listed:?}");
     assert!(temp_files(&d.join(&folder)).is_empty());
 }
+
+/// [`domegen`] with `DOMEGEN_SIMD` set to `simd`.
+fn domegen_simd(args: &[&str], dir: &Path, simd: &str) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_domegen"))
+        .args(args)
+        .current_dir(dir)
+        .env("DOMEGEN_SIMD", simd)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn bad_domegen_simd_values_are_refused_with_the_paths_this_cpu_has() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let have: Vec<&str> = domegen::simd::SimdPath::available()
+        .iter()
+        .map(|p| p.name())
+        .collect();
+    let missing = domegen::simd::SimdPath::ALL
+        .iter()
+        .find(|p| !p.is_available())
+        .map(|p| p.name());
+    let mut bad = vec!["avx3", "AVX2", " sse2", "sse2,avx2+fma"];
+    bad.extend(missing);
+    for value in bad {
+        let o = domegen_simd(&["--segments", "8", "x.glb"], d, value);
+        let e = err(&o);
+        assert_eq!(o.status.code(), Some(2), "DOMEGEN_SIMD={value:?}: {e}");
+        assert!(e.contains(&format!("DOMEGEN_SIMD '{value}'")), "{e}");
+        assert!(
+            e.contains(&format!("this CPU has {}", have.join(", "))),
+            "{e}"
+        );
+        assert!(!d.join("x.glb").exists(), "DOMEGEN_SIMD={value:?}");
+    }
+    // Every path this CPU has is taken when asked for, and recorded.
+    for p in &have {
+        let o = domegen_simd(&["--segments", "8", "x.glb"], d, p);
+        assert!(o.status.success(), "{p}: {}", err(&o));
+        let glb = gltf::Gltf::from_slice(&std::fs::read(d.join("x.glb")).unwrap()).unwrap();
+        let mesh = glb.meshes().next().unwrap();
+        let extras: serde_json::Value =
+            serde_json::from_str(mesh.extras().as_ref().unwrap().get()).unwrap();
+        assert_eq!(extras["simd"], *p);
+    }
+}
