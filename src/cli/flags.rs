@@ -27,7 +27,9 @@ clamped to [0, 1]); with --texture it is an sRGB PNG in baseColorTexture and COL
 left out, so the sky never shows as texture x COLOR_0. The file is read back and verified
 before it is renamed into place; a failed run leaves no file and changes none. At most
 16,777,216 (2^24) vertices per mesh. Outputs that exist and are not regular files
-(devices, FIFOs, sockets) are refused; a symlink's target is replaced atomically.
+(devices, FIFOs, sockets) are refused, as is an output that is the --heightmap input or
+whose path (or its temporary file's) exceeds PATH_MAX; a symlink's target is replaced
+atomically.
 
 Accuracy (measured, README \"How fine a dome do I need?\"): --segments 128 --rings 64
 (8193 vertices) or --texture 256x64 keep the worst direction of every test sky under
