@@ -27,7 +27,9 @@ clamped to [0, 1]); with --texture it is an sRGB PNG in baseColorTexture and COL
 left out, so the sky never shows as texture x COLOR_0. The file is read back and verified
 before it is renamed into place; a failed run leaves no file and changes none. At most
 16,777,216 (2^24) vertices per mesh. Outputs that exist and are not regular files
-(devices, FIFOs, sockets) are refused; a symlink's target is replaced atomically.
+(devices, FIFOs, sockets) are refused, as is an output that is the --heightmap input or
+whose path (or its temporary file's) exceeds PATH_MAX; a symlink's target is replaced
+atomically.
 
 Accuracy (measured, README \"How fine a dome do I need?\"): --segments 128 --rings 64
 (8193 vertices) or --texture 256x64 keep the worst direction of every test sky under
@@ -283,8 +285,8 @@ pub struct DomeFlags {
     pub max_memory: Option<String>,
 
     /// Arithmetic of the sky evaluation: f32 (the vectorised kernel, within 2e-6 of f64
-    /// in linear RGB, on the fastest SIMD path the CPU has (avx2+fma, avx512, sse2;
-    /// DOMEGEN_SIMD=name overrides),
+    /// in linear RGB, on the fastest SIMD path the CPU has (avx512, avx2+fma, sse2;
+    /// DOMEGEN_SIMD=name takes that path, and is refused if this CPU lacks it),
     /// recorded as extras.simd) or f64 (the reference path, about 8x slower).
     #[arg(long, default_value = "f32", value_name = "PRECISION", value_parser = ["f32", "f64"])]
     pub precision: String,

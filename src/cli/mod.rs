@@ -117,25 +117,17 @@ fn flag(p: Parameter) -> &'static str {
     }
 }
 
-/// A parameter error phrased for the command line.
+/// A parameter error phrased for the command line. The value is shown as the library
+/// formatted it: short, with the digits that keep it outside the range
+/// ([`domegen::error::shown_outside`]); rounding it again here could put it back inside.
 pub fn usage(e: &ParameterError) -> String {
     format!(
         "{} {} is outside the allowed range {}: {}",
         flag(e.parameter),
-        shown_value(&e.value),
+        e.value,
         e.allowed,
         e.why
     )
-}
-
-/// A value for a message: numbers with at most 6 significant digits
-/// ([`domegen::error::shown`]), anything else as typed.
-fn shown_value(v: &str) -> String {
-    let one = |t: &str| match t.trim().parse::<f64>() {
-        Ok(x) if t.trim().len() > 10 => domegen::error::shown(x),
-        _ => t.to_string(),
-    };
-    v.split(',').map(one).collect::<Vec<_>>().join(",")
 }
 
 /// Whether the user typed `id` (rather than clap filling in its default).
@@ -215,6 +207,25 @@ fn check_memory(
             e.total().div_ceil(1 << 30)
         )),
         _ => Ok(()),
+    }
+}
+
+/// An output path's refusal phrased for the command line: named by its flag
+/// (`--preview p.png is ...`), `outputs` pairing each flag with its path.
+fn output_usage(e: &Error, outputs: &[(&str, &std::path::Path)]) -> String {
+    match e {
+        Error::OutputPath { path, why } => match outputs.iter().find(|o| o.1 == path) {
+            Some((flag, _)) => {
+                let sep = if why.starts_with("is ") || why.starts_with("names ") {
+                    " "
+                } else {
+                    ": "
+                };
+                format!("{flag} {}{sep}{why}", path.display())
+            }
+            None => describe(e),
+        },
+        other => describe(other),
     }
 }
 
@@ -358,13 +369,22 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
             "--preview-size has no effect without --preview: give --preview FILE.png".into(),
         );
     }
-    // Path kinds and duplicates first (their messages say more), then extensions.
+    // Path kinds, duplicates and inputs first (their messages say more), then
+    // extensions.
     {
-        let mut paths: Vec<&std::path::Path> = vec![&raw.output];
-        paths.extend(raw.preview.as_deref());
-        paths.extend(raw.env.as_deref());
-        paths.extend(raw.osgt.as_deref());
-        domegen::export::stage::plan(&paths).map_err(|e| describe(&e))?;
+        let mut outputs: Vec<(&str, &std::path::Path)> = vec![("the output", &raw.output)];
+        outputs.extend(raw.preview.as_deref().map(|p| ("--preview", p)));
+        outputs.extend(raw.env.as_deref().map(|p| ("--env", p)));
+        outputs.extend(raw.osgt.as_deref().map(|p| ("--osgt", p)));
+        let inputs: Vec<(&str, &std::path::Path)> = raw
+            .heightmap
+            .as_deref()
+            .map(|p| ("--heightmap", p))
+            .into_iter()
+            .collect();
+        let paths: Vec<&std::path::Path> = outputs.iter().map(|o| o.1).collect();
+        domegen::export::stage::plan_with_inputs(&paths, &inputs)
+            .map_err(|e| output_usage(&e, &outputs))?;
     }
     check_extension("the output", &raw.output, &["glb"])?;
     if let Some(p) = &raw.preview {
@@ -485,12 +505,36 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
     })))
 }
 
-/// Parses and validates the process's arguments.
+/// Parses and validates the process's arguments (and `DOMEGEN_SIMD`).
 pub fn parse() -> Result<Job, Exit> {
     use clap::{CommandFactory, FromArgMatches};
     let m = RawArgs::command().try_get_matches().map_err(Exit::Clap)?;
     let raw = RawArgs::from_arg_matches(&m).map_err(Exit::Clap)?;
+    simd_override(std::env::var_os("DOMEGEN_SIMD")).map_err(Exit::Usage)?;
     validate(raw, &m).map_err(Exit::Usage)
+}
+
+/// `DOMEGEN_SIMD`: the SIMD path every f32 kernel takes, instead of the fastest this
+/// CPU has; unset or empty leaves the choice to the library. Any other value must name
+/// a path this CPU has.
+fn simd_override(value: Option<std::ffi::OsString>) -> Result<(), String> {
+    use domegen::simd::{set_override, SimdPath};
+    let Some(value) = value.filter(|v| !v.is_empty()) else {
+        return Ok(());
+    };
+    let name = value.to_str().ok_or_else(|| {
+        format!(
+            "DOMEGEN_SIMD {value:?} is not the name of a SIMD path (it is not UTF-8); this CPU has {}",
+            SimdPath::available()
+                .iter()
+                .map(|p| p.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    })?;
+    SimdPath::parse(name)
+        .and_then(set_override)
+        .map_err(|e| format!("DOMEGEN_SIMD {e}"))
 }
 
 /// Runs the job; returns the one line to print.
@@ -530,7 +574,7 @@ fn run_single(args: &Args) -> Result<String, Error> {
             value: format!(
                 "(not given; its default, 1.7 m above the terrain's centre with --radius {}, is {})",
                 domegen::error::shown(args.settings.dome.radius_m()),
-                shown_value(&p.value)
+                p.value
             ),
             ..p
         })

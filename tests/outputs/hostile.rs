@@ -855,3 +855,664 @@ fn random_argument_vectors_never_panic_leave_temp_files_or_change_files_on_failu
     }
     eprintln!("{cases} random argument vectors: {ok} ran, {no} refused; 0 files lost");
 }
+
+/// The value a refusal prints before " is outside the allowed range", the `index`-th of
+/// a comma-separated list.
+fn printed_value(stderr: &str, index: usize) -> f64 {
+    let head = stderr
+        .split(" is outside the allowed range")
+        .next()
+        .unwrap_or_default();
+    let token = head.rsplit(' ').next().unwrap_or_default();
+    let part = token.split(',').nth(index).unwrap_or_default();
+    part.parse()
+        .unwrap_or_else(|_| panic!("no number {index} in {token:?}: {stderr}"))
+}
+
+#[test]
+fn refusals_print_values_just_outside_a_bound_as_outside() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    refused(
+        &["--radius", "0.000999999999", "x.glb"],
+        d,
+        &["--radius 0.000999999999 is outside the allowed range 0.001 ≤ radius ≤ 1e7"],
+    );
+    let lon = [
+        "timelapse",
+        "--lat",
+        "0",
+        "--lon",
+        "180.0000001",
+        "--date",
+        "2020-03-20",
+        "--utc-offset",
+        "Z",
+    ];
+    refused(
+        &lon,
+        d,
+        &["--lon 180.0000001 is outside the allowed range -180 to 180"],
+    );
+    refused(
+        &["--terrain", "--terrain-height", "5.0000000001,5", "x.glb"],
+        d,
+        &["--terrain-height 5.0000000001,5 is outside", "inverted"],
+    );
+    // A default derived from a value shows that value as it takes to be refused.
+    refused(
+        &["--terrain", "--terrain-size", "125000.0000001", "x.glb"],
+        d,
+        &[
+            "its default 0,10000.00000001 (8 % of --terrain-size 125000.0000001)",
+            "--terrain-height 0,10000.00000001 is outside",
+        ],
+    );
+    // A terrain too small is not "too large for the dome".
+    let e = refused(
+        &["--terrain", "--terrain-size", "0.005", "x.glb"],
+        d,
+        &["--terrain-size 0.005 is outside", "positive extent"],
+    );
+    assert!(!e.contains("largest dome"), "{e}");
+    // Long values far outside stay short.
+    refused(
+        &["--radius", "1e300", "x.glb"],
+        d,
+        &["--radius 1e300 is outside"],
+    );
+    assert!(!d.join("x.glb").exists());
+}
+
+/// One numeric flag: the arguments around its value (`{}`), how its refusal names it,
+/// the allowed range as printed and as numbers, and which value of the printed list
+/// (`a,b`) is the one refused.
+struct NumericFlag {
+    args: &'static [&'static str],
+    flag: &'static str,
+    range: &'static str,
+    lo: f64,
+    hi: f64,
+    index: usize,
+    sides: &'static [bool],
+}
+
+const BOTH: &[bool] = &[false, true];
+const LOW: &[bool] = &[false];
+const HIGH: &[bool] = &[true];
+
+fn numeric_flags() -> Vec<NumericFlag> {
+    let f = |args, flag, range, lo, hi, index, sides| NumericFlag {
+        args,
+        flag,
+        range,
+        lo,
+        hi,
+        index,
+        sides,
+    };
+    vec![
+        f(
+            &["--radius", "{}", "x.glb"],
+            "--radius",
+            "0.001 ≤ radius ≤ 1e7",
+            0.001,
+            1e7,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--turbidity", "{}", "x.glb"],
+            "--turbidity",
+            "1.7 ≤ T ≤ 10",
+            1.7,
+            10.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--exposure", "{}", "x.glb"],
+            "--exposure",
+            "-20 ≤ EV ≤ 20",
+            -20.0,
+            20.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--max-error", "{}", "x.glb"],
+            "--max-error",
+            "0.1 ≤ ΔE00 ≤ 50",
+            0.1,
+            50.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--sun", "{},0", "x.glb"],
+            "--sun (zenith angle THETA, degrees)",
+            "0 ≤ θs ≤ 90",
+            0.0,
+            90.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--sun", "30,{}", "x.glb"],
+            "--sun (azimuth PHI, degrees)",
+            "-360 ≤ φs ≤ 360",
+            -360.0,
+            360.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--model", "hosek-wilkie", "--ground-albedo", "{}", "x.glb"],
+            "--ground-albedo",
+            "0 ≤ ρ ≤ 1",
+            0.0,
+            1.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--model", "physical", "--altitude", "{}", "x.glb"],
+            "--altitude",
+            "0 ≤ altitude ≤ 50000",
+            0.0,
+            50000.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--model", "physical", "--ozone", "{}", "x.glb"],
+            "--ozone",
+            "0 ≤ ozone ≤ 1000",
+            0.0,
+            1000.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &[
+                "--terrain",
+                "--terrain-height",
+                "0,1",
+                "--terrain-size",
+                "{}",
+                "x.glb",
+            ],
+            "--terrain-size",
+            "0.01 ≤ size ≤ 1.414e7",
+            0.01,
+            1.414e7,
+            0,
+            BOTH,
+        ),
+        f(
+            &["--terrain", "--terrain-height", "{},0", "x.glb"],
+            "--terrain-height",
+            "-1000 ≤ h_min ≤ h_max ≤ 10000",
+            -1000.0,
+            10000.0,
+            0,
+            LOW,
+        ),
+        f(
+            &["--terrain", "--terrain-height", "0,{}", "x.glb"],
+            "--terrain-height",
+            "-1000 ≤ h_min ≤ h_max ≤ 10000",
+            -1000.0,
+            10000.0,
+            1,
+            HIGH,
+        ),
+        f(
+            &[
+                "timelapse",
+                "--lon",
+                "0",
+                "--date",
+                "2020-03-20",
+                "--utc-offset",
+                "Z",
+                "--lat",
+                "{}",
+            ],
+            "--lat",
+            "-90 to 90",
+            -90.0,
+            90.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &[
+                "timelapse",
+                "--lat",
+                "0",
+                "--date",
+                "2020-03-20",
+                "--utc-offset",
+                "Z",
+                "--lon",
+                "{}",
+            ],
+            "--lon",
+            "-180 to 180",
+            -180.0,
+            180.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &[
+                "timelapse",
+                "--lat",
+                "0",
+                "--lon",
+                "0",
+                "--date",
+                "2020-03-20",
+                "--utc-offset",
+                "Z",
+                "--elevation",
+                "{}",
+            ],
+            "--elevation",
+            "-1000 to 10000",
+            -1000.0,
+            10000.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &[
+                "timelapse",
+                "--lat",
+                "0",
+                "--lon",
+                "0",
+                "--date",
+                "2020-03-20",
+                "--utc-offset",
+                "Z",
+                "--step",
+                "{}",
+            ],
+            "--step",
+            "1 s to 24 h",
+            1.0,
+            86400.0,
+            0,
+            BOTH,
+        ),
+        f(
+            &[
+                "timelapse",
+                "--lat",
+                "0",
+                "--lon",
+                "0",
+                "--date",
+                "2020-03-20",
+                "--utc-offset",
+                "Z",
+                "--step",
+                "1h",
+                "--animate",
+                "a.glb",
+                "--animate-rate",
+                "{}",
+            ],
+            "--animate-rate",
+            "0.01 to 3600",
+            0.01,
+            3600.0,
+            0,
+            BOTH,
+        ),
+    ]
+}
+
+/// A value just outside `bound` (below it when `low`): a few ulps, or a relative step
+/// of `m` × 10^-`e` (always relative to at least 1, so a zero bound is left by a
+/// normal number).
+fn just_outside(bound: f64, low: bool, ulps: Option<u32>, m: f64, e: i32) -> f64 {
+    match ulps {
+        Some(k) if bound != 0.0 => {
+            let mut v = bound;
+            for _ in 0..k {
+                v = if low { v.next_down() } else { v.next_up() };
+            }
+            v
+        }
+        _ => {
+            let step = bound.abs().max(1.0) * m * 10f64.powi(-e);
+            if low {
+                bound - step
+            } else {
+                bound + step
+            }
+        }
+    }
+}
+
+#[test]
+fn every_numeric_flag_prints_a_refused_value_outside_its_printed_range() {
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, RngSeed, TestRunner};
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for nf in numeric_flags() {
+        let mut runner = TestRunner::new(Config {
+            cases: 12,
+            rng_seed: RngSeed::Fixed(0x5EED_0016),
+            failure_persistence: None,
+            ..Config::default()
+        });
+        let strategy = (
+            proptest::sample::select(nf.sides.to_vec()),
+            proptest::option::of(1u32..=3),
+            1.0f64..10.0,
+            1i32..=15,
+        );
+        let result = runner.run(&strategy, |(high, ulps, m, e)| {
+            let bound = if high { nf.hi } else { nf.lo };
+            let v = just_outside(bound, !high, ulps, m, e);
+            prop_assume!(v < nf.lo || v > nf.hi);
+            let typed = v.to_string();
+            let args: Vec<String> = nf.args.iter().map(|a| a.replace("{}", &typed)).collect();
+            let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+            let o = domegen(&refs, d);
+            let e = err(&o);
+            prop_assert_eq!(o.status.code(), Some(2), "{:?}: {}", refs, e);
+            prop_assert!(e.contains(nf.flag), "{:?}: no {}: {}", refs, nf.flag, e);
+            prop_assert!(
+                e.contains(nf.range),
+                "{:?}: no range {}: {}",
+                refs,
+                nf.range,
+                e
+            );
+            let shown = printed_value(&e, nf.index);
+            prop_assert!(
+                shown < nf.lo || shown > nf.hi,
+                "{:?}: printed {} inside {}: {}",
+                refs,
+                shown,
+                nf.range,
+                e
+            );
+            Ok(())
+        });
+        if let Err(e) = result {
+            panic!("{}: {e}", nf.flag);
+        }
+    }
+    assert!(!d.join("x.glb").exists());
+    assert!(!d.join("a.glb").exists());
+}
+
+#[test]
+fn dates_outside_the_supported_years_say_which_years() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for (date, needles) in [
+        (
+            "9999-12-31",
+            &["--date 9999-12-31", "years 1583 to 5999", "SPA"][..],
+        ),
+        (
+            "1582-12-31",
+            &["--date 1582-12-31", "years 1583 to 5999", "Gregorian"][..],
+        ),
+        (
+            "2023-02-29",
+            &["--date 2023-02-29", "that day does not exist"][..],
+        ),
+        (
+            "2023-13-01",
+            &["--date 2023-13-01", "months run from 01 to 12"][..],
+        ),
+        ("23-1-1", &["--date 23-1-1", "four-digit year"][..]),
+    ] {
+        let mut a = tl(&[]);
+        a[6] = date;
+        let e = refused(&a, d, needles);
+        assert!(!e.contains("must be a calendar date"), "{date}: {e}");
+    }
+    // A local date inside the years whose frames are not, in UTC.
+    let mut a = tl(&[]);
+    a[6] = "5999-12-31";
+    a[8] = "-18:00";
+    refused(&a, d, &["--date 5999-12-31", "in UTC"]);
+    // The ends of the range are accepted.
+    for date in ["1583-01-01", "5999-12-31"] {
+        let out = d.join(date);
+        let out = out.to_str().unwrap();
+        let mut a = tl(&["--start", "12:00", "--end", "12:00", "--out-dir", out]);
+        a[6] = date;
+        let o = domegen(&a, d);
+        assert!(o.status.success(), "{date}: {}", err(&o));
+    }
+}
+
+/// A small valid 8-bit greyscale heightmap PNG at `path`; returns its bytes.
+fn heightmap_png(path: &Path) -> Vec<u8> {
+    image::GrayImage::from_fn(9, 9, |c, r| image::Luma([(r * 9 + c) as u8 * 3]))
+        .save_with_format(path, image::ImageFormat::Png)
+        .unwrap();
+    std::fs::read(path).unwrap()
+}
+
+/// An input is never replaced by an output, however it is named.
+#[test]
+fn an_output_never_replaces_an_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let png = heightmap_png(&d.join("h.png"));
+    std::fs::write(d.join("hm.glb"), &png).unwrap();
+    std::os::unix::fs::symlink("h.png", d.join("link.png")).unwrap();
+    std::fs::create_dir(d.join("sub")).unwrap();
+    std::fs::hard_link(d.join("h.png"), d.join("sub/hard.hdr")).unwrap();
+    let abs = d.join("h.png").display().to_string();
+    let abs_needle = format!("--osgt {abs} is the --heightmap input");
+    let terrain = ["--terrain-size", "600", "--terrain-height", "0,50"];
+    let cases: Vec<(Vec<&str>, Vec<&str>)> = vec![
+        (
+            vec!["--heightmap", "h.png", "--preview", "h.png", "sky.glb"],
+            vec![
+                "--preview h.png is the --heightmap input",
+                "an output never replaces an input",
+            ],
+        ),
+        // Through a symlink, either way round.
+        (
+            vec!["--heightmap", "h.png", "--preview", "link.png", "sky.glb"],
+            vec!["--preview link.png is the --heightmap input"],
+        ),
+        (
+            vec!["--heightmap", "link.png", "--preview", "./h.png", "sky.glb"],
+            vec!["--preview ./h.png is the --heightmap input"],
+        ),
+        // The positional output.
+        (
+            vec!["--heightmap", "hm.glb", "hm.glb"],
+            vec!["the output hm.glb is the --heightmap input"],
+        ),
+        (
+            vec!["--heightmap", "h.png", "sub/../h.png"],
+            vec!["is the --heightmap input"],
+        ),
+        // A hard link (device + inode) and an absolute path.
+        (
+            vec!["--heightmap", "h.png", "--env", "sub/hard.hdr", "sky.glb"],
+            vec!["--env sub/hard.hdr is the --heightmap input"],
+        ),
+        (
+            vec!["--heightmap", "sub/hard.hdr", "--osgt", &abs, "sky.glb"],
+            vec![&abs_needle],
+        ),
+    ];
+    for (args, needles) in &cases {
+        let mut a = args.clone();
+        a.extend(terrain);
+        let e = refused(&a, d, needles);
+        assert!(e.contains("h.png") || e.contains("hm.glb"), "{e}");
+        assert_eq!(std::fs::read(d.join("h.png")).unwrap(), png, "{a:?}");
+        assert_eq!(std::fs::read(d.join("hm.glb")).unwrap(), png, "{a:?}");
+        assert!(std::fs::symlink_metadata(d.join("link.png"))
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert!(!d.join("sky.glb").exists(), "{a:?}: nothing written");
+        assert!(temp_files(d).is_empty(), "{a:?}");
+    }
+    // A heightmap beside its outputs is fine.
+    let mut ok = vec!["--heightmap", "link.png", "--preview", "p.png", "sky.glb"];
+    ok.extend(terrain);
+    let o = domegen(&ok, d);
+    assert!(o.status.success(), "{}", err(&o));
+    assert_eq!(std::fs::read(d.join("h.png")).unwrap(), png);
+}
+
+/// Linux's `PATH_MAX`: the longest path a system call takes, with its NUL.
+const PATH_MAX: usize = 4096;
+
+/// A folder under `d` whose path relative to `d` is at least `len` bytes, built from
+/// components of at most 200 bytes; returns that relative path.
+fn deep_folder(d: &Path, len: usize) -> String {
+    let mut rel = String::new();
+    while rel.len() < len {
+        let want = (len - rel.len()).saturating_sub(1).clamp(1, 200);
+        if !rel.is_empty() {
+            rel.push('/');
+        }
+        rel.push_str(&"d".repeat(want));
+        std::fs::create_dir(d.join(&rel)).unwrap();
+    }
+    rel
+}
+
+/// Paths longer than the system takes are refused before any work: the output's own
+/// path, and the temporary file staged beside it (whose path is absolute).
+#[test]
+fn paths_longer_than_path_max_are_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = std::fs::canonicalize(dir.path()).unwrap();
+    let base = d.display().to_string().len() + 1;
+    let temp_name = ".domegen-XXXXXX.part".len();
+    // The temporary file fits beside the output, the output's own path does not: this
+    // used to fail only at the final rename, after all the work.
+    let folder = deep_folder(&d, PATH_MAX - 240 - base);
+    let name = format!("{}.glb", "n".repeat(240));
+    let out = format!("{}/{folder}/{name}", d.display());
+    assert!(out.len() >= PATH_MAX);
+    assert!(base + folder.len() + 1 + temp_name < PATH_MAX);
+    let e = refused(
+        &["--texture", "2048x512", &out],
+        &d,
+        &[
+            &format!("the path is {} bytes long", out.len()),
+            "at most 4095 bytes",
+            "PATH_MAX",
+        ],
+    );
+    assert!(!e.contains("renaming"), "{e}");
+    // The output fits, the temporary file staged beside it does not.
+    let tight = deep_folder(&d.join(&folder), PATH_MAX - base - folder.len() - 1 - 12);
+    let short = format!("{folder}/{tight}/s.glb");
+    let full = base + folder.len() + 1 + tight.len();
+    assert!(base + short.len() < PATH_MAX);
+    assert!(full + 1 + temp_name >= PATH_MAX);
+    let e = refused(
+        &["--segments", "8", &short],
+        &d,
+        &[
+            "the temporary file",
+            ".domegen-XXXXXX.part",
+            &format!("{} bytes long", full + 1 + temp_name),
+            "at most 4095 bytes",
+        ],
+    );
+    assert!(!e.contains("lock"), "{e}");
+    // A preview is checked like the dome, and named by its flag.
+    refused(
+        &[
+            "--segments",
+            "8",
+            "--preview",
+            &out.replace(".glb", ".png"),
+            "x.glb",
+        ],
+        &d,
+        &["--preview /", "at most 4095 bytes"],
+    );
+    assert!(!d.join("x.glb").exists());
+    // What the system takes is accepted: a path of 4095 bytes, and a short relative
+    // path in a deep current folder (only the temporary file's path is absolute).
+    let keep = PATH_MAX - 1 - base - folder.len() - 1;
+    let fits = format!("{}/{folder}/{}", d.display(), &name[name.len() - keep..]);
+    assert_eq!(fits.len(), PATH_MAX - 1);
+    let o = domegen(&["--segments", "8", &fits], &d);
+    assert!(o.status.success(), "{}", err(&o));
+    let o = domegen(&["--segments", "8", &name], &d.join(&folder));
+    assert!(o.status.success(), "{}", err(&o));
+    // (Its absolute path is too long to name, so it is found by listing the folder.)
+    let listed: Vec<String> = std::fs::read_dir(d.join(&folder))
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(listed.contains(&name), "{listed:?}");
+    assert!(temp_files(&d.join(&folder)).is_empty());
+}
+
+/// [`domegen`] with `DOMEGEN_SIMD` set to `simd`.
+fn domegen_simd(args: &[&str], dir: &Path, simd: &str) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_domegen"))
+        .args(args)
+        .current_dir(dir)
+        .env("DOMEGEN_SIMD", simd)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn bad_domegen_simd_values_are_refused_with_the_paths_this_cpu_has() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let have: Vec<&str> = domegen::simd::SimdPath::available()
+        .iter()
+        .map(|p| p.name())
+        .collect();
+    let missing = domegen::simd::SimdPath::ALL
+        .iter()
+        .find(|p| !p.is_available())
+        .map(|p| p.name());
+    let mut bad = vec!["avx3", "AVX2", " sse2", "sse2,avx2+fma"];
+    bad.extend(missing);
+    for value in bad {
+        let o = domegen_simd(&["--segments", "8", "x.glb"], d, value);
+        let e = err(&o);
+        assert_eq!(o.status.code(), Some(2), "DOMEGEN_SIMD={value:?}: {e}");
+        assert!(e.contains(&format!("DOMEGEN_SIMD '{value}'")), "{e}");
+        assert!(
+            e.contains(&format!("this CPU has {}", have.join(", "))),
+            "{e}"
+        );
+        assert!(!d.join("x.glb").exists(), "DOMEGEN_SIMD={value:?}");
+    }
+    // Every path this CPU has is taken when asked for, and recorded.
+    for p in &have {
+        let o = domegen_simd(&["--segments", "8", "x.glb"], d, p);
+        assert!(o.status.success(), "{p}: {}", err(&o));
+        let glb = gltf::Gltf::from_slice(&std::fs::read(d.join("x.glb")).unwrap()).unwrap();
+        let mesh = glb.meshes().next().unwrap();
+        let extras: serde_json::Value =
+            serde_json::from_str(mesh.extras().as_ref().unwrap().get()).unwrap();
+        assert_eq!(extras["simd"], *p);
+    }
+}

@@ -64,14 +64,9 @@ impl Sequence {
         step_s: f64,
         utc_offset_minutes: i32,
     ) -> Result<Self, ParameterError> {
-        let (y, mo, d) = UtcDateTime::parse_date(date).map_err(|_| {
-            bad(
-                Parameter::Date,
-                date,
-                "YYYY-MM-DD, years 1583 to 5999",
-                "the date must be a calendar date",
-            )
-        })?;
+        // Its own refusal says what is wrong: the form, the month, the day, or the
+        // supported years.
+        let (y, mo, d) = UtcDateTime::parse_date(date)?;
         let parse_time = |t: &str, p: Parameter| {
             UtcDateTime::parse_time(t).map_err(|_| {
                 bad(
@@ -87,7 +82,7 @@ impl Sequence {
         if !(1.0..=86_400.0).contains(&step_s) {
             return Err(bad(
                 Parameter::Step,
-                step_s,
+                crate::error::shown_outside(step_s, |s| (1.0..=86_400.0).contains(&s)),
                 "1 s to 24 h",
                 "at least one frame per day and at most one per second",
             ));
@@ -103,7 +98,7 @@ impl Sequence {
         if count > FRAMES_MAX {
             return Err(bad(
                 Parameter::Step,
-                step_s,
+                crate::error::shown(step_s),
                 "at most 100000 frames per sequence",
                 "use a longer step or a shorter span",
             ));
@@ -115,7 +110,7 @@ impl Sequence {
                         Parameter::Date,
                         date,
                         "YYYY-MM-DD, years 1583 to 5999",
-                        "the sequence leaves the supported years",
+                        "the sequence's frames leave the supported years in UTC (local time minus the UTC offset)",
                     )
                 })?;
                 Ok(FrameTime {
