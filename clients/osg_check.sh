@@ -15,7 +15,7 @@
 # --screenshot DIR: osgviewer renders each file under Xvfb from the dome centre looking at
 #   the zenith (an AnimationPath camera), `xwd` grabs the screen, and the centre pixel must be
 #   the zenith vertex's *linear* colour x 255 (+-3): OSG shows the linear values without sRGB
-#   encoding (see src/osgt.rs). Saved as DIR/osgviewer-<name>.png. --screenshot-limit K: only
+#   encoding (see src/export/osgt.rs). Saved as DIR/osgviewer-<name>.png. --screenshot-limit K: only
 #   for the first K files.
 # --self-test: corrupted copies of the first file (a wrong vertex count, a misspelt
 #   GL_LIGHTING, an index out of range) must FAIL the same check.

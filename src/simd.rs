@@ -10,8 +10,8 @@
 //!
 //! Every path computes the same formulas in f32; they differ only in vector width and in
 //! whether multiply-adds are fused, which moves results by a few ulps, well inside the
-//! f32 bounds that `tests/fast_path.rs`, `tests/hosek_wilkie.rs` and `tests/simd_paths.rs`
-//! check on each path the machine has.
+//! f32 bounds that `tests/models/fast_path.rs`, `tests/models/hosek_wilkie.rs` and
+//! `tests/models/simd_paths.rs` check on each path the machine has.
 
 use std::sync::OnceLock;
 

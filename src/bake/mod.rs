@@ -69,7 +69,7 @@ impl ColourEncoding {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Precision {
     /// The vectorised f32 kernel of [`crate::sky::preetham::kernel`] (the default): within 2e-6 of the
-    /// f64 path in linear RGB over the whole domain (see `tests/fast_path.rs`).
+    /// f64 path in linear RGB over the whole domain (see `tests/models/fast_path.rs`).
     #[default]
     F32,
     /// The f64 reference path of [`crate::sky`] and [`crate::colour`].

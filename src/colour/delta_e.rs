@@ -5,7 +5,7 @@
 //! Color-Difference Formula: Implementation Notes, Supplementary Test Data, and
 //! Mathematical Observations", *Color Research and Application* 30(1), 21–30 (2005),
 //! section "Implementation" steps 1–3, with the parametric factors k_L = k_C = k_H = 1. The tests
-//! (`tests/delta_e.rs`) check the 34 pairs of that paper's Table 1 to 1e-4.
+//! (`tests/models/delta_e.rs`) check the 34 pairs of that paper's Table 1 to 1e-4.
 //!
 //! Colours reach CIELAB through CIE XYZ: linear sRGB (Rec. 709 primaries, D65) →
 //! XYZ with the matrix of IEC 61966-2-1:1999 → CIE 1976 L\*a\*b\* relative to the D65

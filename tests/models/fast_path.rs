@@ -1,11 +1,11 @@
-//! The f32 kernel (src/fast.rs) against the f64 reference path over the whole domain,
-//! and the table sRGB encoder against the exact curve.
+//! The f32 Preetham kernel (src/sky/preetham/kernel.rs) against the f64 reference path
+//! over the whole domain, and the table sRGB encoder against the exact curve.
 //!
 //! Stated bound: |Δ| ≤ 2e-6 absolute in clamped linear RGB (values in [0, 1]), and
 //! ≤ 1e-5 relative to the colour's largest channel where that exceeds 1e-2. (Relative
 //! to a single small channel is ill-conditioned: XYZ → RGB subtracts near-equal
 //! terms, so 1e-7 in XYZ can be 1e-5 of a 0.02 blue channel.) The worst deviations found are
-//! printed (`cargo test --release --test fast_path -- --nocapture`).
+//! printed (`cargo test --release --test models fast_path -- --nocapture`).
 
 use domegen::bake::{display_linear_rgb, Srgb8Encoder};
 use domegen::colour::{linear_to_srgb8, Tonemap};

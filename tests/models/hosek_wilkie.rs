@@ -17,7 +17,7 @@
 //!   the horizon and below it the sum cancels to a small fraction of them, where no f32
 //!   evaluation is relatively accurate. Where the value is at least a tenth of its terms
 //!   this is a plain relative bound within a factor of 10. Worst deviations found are printed
-//!   (`cargo test --release --test hosek_wilkie -- --nocapture`).
+//!   (`cargo test --release --test models hosek_wilkie -- --nocapture`).
 
 use domegen::frame::SkyAngles;
 use domegen::sky::hosek_wilkie::{data, HosekWilkie2012, DATASET_VERSION, DOMAIN};

@@ -1,9 +1,9 @@
 //! Every instruction-set path of the f32 kernels ([`domegen::simd`]) that this machine has,
 //! against the f64 reference path, over the whole domain of each model; the paths it lacks
-//! are printed as SKIPPED (`cargo test --release --test simd_paths -- --nocapture`).
+//! are printed as SKIPPED (`cargo test --release --test models simd_paths -- --nocapture`).
 //!
-//! Bounds are the ones each kernel states (and `tests/fast_path.rs`,
-//! `tests/hosek_wilkie.rs` check on the default path):
+//! Bounds are the ones each kernel states (and `tests/models/fast_path.rs`,
+//! `tests/models/hosek_wilkie.rs` check on the default path):
 //! - Preetham, display kernel and XYZ kernel + [`DisplayF32`], clamped linear RGB:
 //!   |Δ| ≤ 2e-6, and ≤ 1e-5 of the largest channel where that exceeds 1e-2;
 //! - Hosek–Wilkie XYZ: |Δ| ≤ 1e-6 of the magnitude of the terms eq. 9 sums.
@@ -150,7 +150,7 @@ fn preetham_paths_agree_with_f64() {
     }
 }
 
-/// The magnitude of the terms eq. 9 sums for channel `c` (as in `tests/hosek_wilkie.rs`).
+/// The magnitude of the terms eq. 9 sums for channel `c` (as in `tests/models/hosek_wilkie.rs`).
 fn term_scale(sky: &HosekWilkie2012, c: usize, view: [f64; 3]) -> f64 {
     let d = sky.distributions()[c];
     let ct = view[1].max(0.0);

@@ -1,5 +1,5 @@
 """Fits q(f) = (2^f - 1)/f on |f| <= 1/2 with a degree-5 Chebyshev series (near
-minimax), as used by domegen's f32 kernel (src/fast.rs), and prints its power-basis
+minimax), as used by domegen's f32 kernels (src/math.rs), and prints its power-basis
 coefficients (constant first) and the worst relative errors of 2^f and 2^f - 1.
 
     python3 tests/reference/fit_exp2.py

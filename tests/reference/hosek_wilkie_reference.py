@@ -7,7 +7,7 @@ and section 4) and from the layout notes of the original data file, not from dom
 sources. It reads the ORIGINAL header text, tests/reference/data/HosekDataXYZ.h (3-clause
 BSD, (c) 2012-2013 Lukas Hosek and Alexander Wilkie; a copy of the public file HosekDataXYZ.h
 of the repository andrewwillmott/sun-sky, commit e9b471a8eac6908c7f9e81a3b349e3f1555a26cc),
-and writes tests/data/hosek_wilkie_reference.json (test truth for tests/hosek_wilkie.rs).
+and writes tests/data/hosek_wilkie_reference.json (test truth for tests/models/hosek_wilkie.rs).
 
 The model, per channel c in X, Y, Z:
   * Data: kHosekCoeffs<c>[albedo 0|1][turbidity 1..10][control point 0..5][9] and

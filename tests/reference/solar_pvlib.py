@@ -1,4 +1,4 @@
-"""Reference sun positions for tests/solar.rs, computed with pvlib-python's own NREL SPA.
+"""Reference sun positions for tests/sequences/solar.rs, computed with pvlib-python's own NREL SPA.
 
 pvlib.spa.solar_position_numpy (pvlib-python 0.16.1, BSD-3-Clause) is an independent
 implementation of I. Reda and A. Andreas, "Solar Position Algorithm for Solar Radiation

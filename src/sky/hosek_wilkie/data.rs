@@ -9,7 +9,7 @@
 //! [Bézier control point 0..=5]`, then for [`COEFFICIENTS`] the nine distribution
 //! parameters in the authors' order **A, B, C, D, E, F, G, I, H** (the `√cos θ` weight I
 //! before the anisotropy H). [`RADIANCE`] holds L_M, CMF-weighted radiance in W·m⁻²·sr⁻¹.
-//! `tests/hosek_wilkie.rs` checks the size and an FNV-1a checksum of every figure against
+//! `tests/models/hosek_wilkie.rs` checks the size and an FNV-1a checksum of every figure against
 //! the one `tests/reference/hosek_wilkie_reference.py` computes from the original text.
 //!
 //! Licence of the data (kept as the original states it):

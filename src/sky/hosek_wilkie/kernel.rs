@@ -27,7 +27,7 @@
 //! (−57.9 and +58.1) do not cancel in f32 near the sun, else `m = 0` (the direct form,
 //! which is the better conditioned one when C and D do not oppose). χ's `(…)^(−3/2)` is `r³` with `r = 1/√(…)`. Each channel is clamped at 0 as in the
 //! f64 model. The deviation from the f64 path over the whole domain is measured in
-//! `tests/hosek_wilkie.rs`.
+//! `tests/models/hosek_wilkie.rs`.
 
 use super::{Distribution, CHI_DENOMINATOR_MIN};
 use crate::frame::{sin_cos_zenith, SkyAngles};

@@ -25,7 +25,7 @@
 //! lm·m⁻²·sr⁻¹ = cd/m², so `Y` in kcd/m² = 0.683 · the dataset's Y ([`KCD_PER_DATASET_UNIT`]);
 //! X and Z are scaled alike so chromaticity is unchanged. Check: a clear sky (T = 3,
 //! albedo 0.1) with the sun 45° high has a zenith luminance of 2.64 kcd/m² here, Preetham's
-//! fit 7.3 kcd/m² (same order; `tests/hosek_wilkie.rs` prints both).
+//! fit 7.3 kcd/m² (same order; `tests/models/hosek_wilkie.rs` prints both).
 //!
 //! **Guards** (the published fit's edges, see `tests/reference/hosek_wilkie_reference.py`):
 //! - Views below the horizon take the horizon's value: `cos θ` is clamped at 0, as the
