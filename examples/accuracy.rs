@@ -1,4 +1,4 @@
-//! What accuracy costs in time (issue 4): for a grid of dome configurations, the colour
+//! What accuracy costs in time: for a grid of dome configurations, the colour
 //! error of what a renderer shows versus the exact model, and the time to produce the
 //! file.
 //!

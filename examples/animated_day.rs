@@ -1,4 +1,4 @@
-//! What an animated day costs (issue 17): a 64-segment dome over a polar day (Longyearbyen,
+//! What an animated day costs: a 64-segment dome over a polar day (Longyearbyen,
 //! 78.22° N, June solstice, the sun always up) at 10-minute steps, 144 keyframes, written
 //! by `timelapse::animate::write_animation` (bake every keyframe, encode, write, read back,
 //! verify, rename) on 1 and 2 threads; the stages alone (bake, encode, verify); and the two

@@ -1,4 +1,4 @@
-//! The `--max-error` frontier (issue 16) alone, without the rest of the accuracy report:
+//! The `--max-error` frontier alone, without the rest of the accuracy report:
 //! the table of [`frontier`] (`examples/accuracy_frontier/mod.rs`, which
 //! `examples/accuracy.rs` also reports and plots).
 //!

@@ -1,4 +1,4 @@
-//! Where the time of one textured dome goes (issue 16): the 4096 × 2048 sky texture's
+//! Where the time of one textured dome goes: the 4096 × 2048 sky texture's
 //! bake (sky, display transform and sRGB encoding in one pass over rows, all cores),
 //! domegen's PNG encoder against each filter and compression setting the `image` crate
 //! offers, the read-back decode, then `generate` end to end (bake, PNG, GLB, stage,
@@ -9,9 +9,9 @@
 //! `cargo run --release --example texture_pipeline` (about a minute; `--quick` for
 //! fewer repetitions).
 //!
-//! Issue 16, before (commit f52f8a2) and after, run one after the other on the Intel
-//! Xeon (Sapphire Rapids class, KVM, 2 cores, AVX-512) shared with other sessions, load
-//! average 6.2 → 6.1 (`uptime`), medians of 9 (before: 7) runs; CPU time by
+//! The previous build ("before") and this one ("after"), run one after the other on the
+//! Intel Xeon (Sapphire Rapids class, KVM, 2 cores, AVX-512) shared with other work, system
+//! load 6.2 → 6.1 (`uptime`), medians of 9 (before: 7) runs; CPU time by
 //! `perf stat -e task-clock`:
 //!
 //! | 4096 × 2048 | before | after |

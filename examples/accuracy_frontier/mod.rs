@@ -1,4 +1,4 @@
-//! The `--max-error` frontier (issue 16), shared by `examples/accuracy.rs` (its report
+//! The `--max-error` frontier, shared by `examples/accuracy.rs` (its report
 //! and plot) and `examples/max_error_frontier.rs` (the table alone): on the accuracy
 //! report's eight skies (θs = 20°, 50°, 80°, 90° at φs = 200°, turbidity 2 and 6;
 //! Preetham 1999, seed tone map), for each ΔE00 bound, the fewest vertices meeting it

@@ -143,7 +143,7 @@ fn typed(m: &clap::ArgMatches, id: &str) -> bool {
     m.value_source(id) == Some(clap::parser::ValueSource::CommandLine)
 }
 
-/// Refuses flags that would do nothing (issue 12, item 13), naming what they need.
+/// Refuses flags that would do nothing, naming what they need.
 fn refuse_idle_flags(m: &clap::ArgMatches, dome: &DomeFlags, env: bool) -> Result<(), String> {
     let model = model_kind(&dome.model);
     if typed(m, "color_format") && dome.texture.is_some() {
@@ -199,7 +199,7 @@ fn memory_limit(raw: &Option<String>) -> Result<Option<(u64, String)>, String> {
     }
 }
 
-/// Refuses a run whose memory estimate exceeds the limit (issue 12, item 6).
+/// Refuses a run whose memory estimate exceeds the limit.
 fn check_memory(
     e: &domegen::pipeline::budget::Estimate,
     limit: Option<(u64, String)>,

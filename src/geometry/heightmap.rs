@@ -1,4 +1,4 @@
-//! Bounded reading of a PNG heightmap (issue 12, item 5): the file must be a regular
+//! Bounded reading of a PNG heightmap: the file must be a regular
 //! file of at most [`FILE_BYTES_MAX`] bytes; its PNG header (signature, `IHDR` size,
 //! bit depth, colour type; PNG 1.2 §11.2.2) is checked before anything is decoded, and
 //! the decoder runs with limits from what a terrain can use ([`PIXELS_MAX`]).

@@ -1,8 +1,8 @@
-//! The memory pre-flight (issue 12, item 6): an estimate of a run's peak memory from
-//! the sizes it asks for, checked against a limit before any work.
+//! The memory pre-flight: an estimate of a run's peak memory from the sizes it asks for,
+//! checked against a limit before any work.
 //!
 //! The estimate is a sum of bytes per element, each a rounded-up bound of what the
-//! stages hold at once. The dome and time-lapse figures are issue 12's measurements
+//! stages hold at once. The dome and time-lapse figures are measured on the largest dome
 //! (65536 × 255 segments × rings, 16.7 M vertices: 5.1 GB for one dome, 4.4 GB per
 //! time-lapse worker); the image figures count the buffers each stage keeps (README,
 //! "Memory"):

@@ -22,7 +22,7 @@ pub const FINE_START_NM: f64 = 360.0;
 pub const FINE_WIDTH_NM: f64 = 10.0;
 /// The most bins the model computes on (every fine cell).
 pub const MAX_BINS: usize = FINE_CELLS;
-/// The fewest bins the model computes on (the issue asks for at least 12 across the visible).
+/// The fewest bins the model computes on: at least 12 across the visible.
 pub const MIN_BINS: usize = 12;
 
 /// Centres of the fine cells (nm): 365, 375, …, 835.
@@ -129,8 +129,8 @@ pub fn rayleigh_scattering_per_m(lambda_nm: f64) -> f64 {
     AIR_NUMBER_DENSITY_M3 * sigma
 }
 
-/// Ångström's exponent α of the aerosol optical depth (the issue's, after Preetham
-/// et al. 1999 and CONVENTIONS.md §6).
+/// Ångström's exponent α of the aerosol optical depth (after Preetham et al. 1999 and
+/// CONVENTIONS.md §6).
 pub const ANGSTROM_ALPHA: f64 = 1.3;
 
 /// Ångström's turbidity coefficient β (the aerosol optical depth at 1 µm) from
