@@ -303,6 +303,22 @@ pub enum Command {
     /// written, and the manifest lists them with status below_horizon.
     #[command(after_help = TIMELAPSE_HELP)]
     Timelapse(TimelapseFlags),
+    /// Print a shell completion script for domegen.
+    ///
+    /// bash: `domegen completions bash > ~/.local/share/bash-completion/completions/domegen`;
+    /// zsh: `domegen completions zsh > ~/.zfunc/_domegen`; fish:
+    /// `domegen completions fish > ~/.config/fish/completions/domegen.fish`.
+    Completions {
+        /// The shell to complete in.
+        #[arg(value_enum, value_name = "SHELL")]
+        shell: clap_complete::Shell,
+    },
+    /// Print domegen's manual page (roff): `domegen man > domegen.1`, `man ./domegen.1`.
+    Man {
+        /// The page of a subcommand instead (`domegen man timelapse > domegen-timelapse.1`).
+        #[arg(value_name = "COMMAND", value_parser = ["timelapse"])]
+        command: Option<String>,
+    },
 }
 
 const TIMELAPSE_HELP: &str = "\

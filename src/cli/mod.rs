@@ -59,6 +59,8 @@ pub enum Job {
     Single(Box<Args>),
     /// A sequence.
     Timelapse(Box<TimelapseArgs>),
+    /// Text to print: a completion script or a manual page.
+    Print(String),
 }
 
 /// Why parsing stopped.
@@ -356,9 +358,14 @@ fn dome_settings(
 }
 
 fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
-    if let Some(Command::Timelapse(t)) = raw.command {
-        let sub = m.subcommand_matches("timelapse").unwrap_or(m);
-        return validate_timelapse(t, sub).map(|a| Job::Timelapse(Box::new(a)));
+    match raw.command {
+        Some(Command::Timelapse(t)) => {
+            let sub = m.subcommand_matches("timelapse").unwrap_or(m);
+            return validate_timelapse(t, sub).map(|a| Job::Timelapse(Box::new(a)));
+        }
+        Some(Command::Completions { shell }) => return Ok(Job::Print(completions(shell))),
+        Some(Command::Man { command }) => return man_page(command.as_deref()).map(Job::Print),
+        None => {}
     }
     refuse_idle_flags(m, &raw.dome, raw.env.is_some())?;
     if typed(m, "env_width") && raw.env.is_none() {
@@ -542,7 +549,37 @@ pub fn run(job: &Job) -> Result<String, Error> {
     match job {
         Job::Single(args) => run_single(args),
         Job::Timelapse(t) => run_timelapse(t),
+        Job::Print(text) => Ok(text.trim_end().to_string()),
     }
+}
+
+/// The completion script of `shell` for every command and flag.
+fn completions(shell: clap_complete::Shell) -> String {
+    use clap::CommandFactory;
+    let mut cmd = RawArgs::command();
+    let mut out = Vec::new();
+    clap_complete::generate(shell, &mut cmd, "domegen", &mut out);
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// The manual page (roff) of domegen, or of its subcommand `command`.
+fn man_page(command: Option<&str>) -> Result<String, String> {
+    use clap::CommandFactory;
+    let mut cmd = RawArgs::command();
+    cmd.build();
+    let page = match command {
+        Some(name) => cmd
+            .find_subcommand(name)
+            .cloned()
+            .map(|c| c.name(format!("domegen-{name}")))
+            .ok_or_else(|| format!("domegen has no subcommand {name:?}"))?,
+        None => cmd,
+    };
+    let mut out = Vec::new();
+    clap_mangen::Man::new(page)
+        .render(&mut out)
+        .map_err(|e| format!("writing the manual page: {e}"))?;
+    Ok(String::from_utf8_lossy(&out).into_owned())
 }
 
 fn run_single(args: &Args) -> Result<String, Error> {
