@@ -295,6 +295,31 @@ impl Transaction {
         verify: impl FnOnce(&[u8]) -> Result<(), String>,
     ) -> Result<(), Error> {
         let staged = StagedFile::write(target, bytes, false)?;
+        self.check(target, staged, verify)
+    }
+
+    /// [`Transaction::stage`] of bytes the caller has no further use for: they are
+    /// dropped once written, before the read-back, so that a large file (an animated
+    /// dome) is in memory once rather than twice while it is verified.
+    pub fn stage_owned(
+        &mut self,
+        target: &Target,
+        bytes: Vec<u8>,
+        verify: impl FnOnce(&[u8]) -> Result<(), String>,
+    ) -> Result<(), Error> {
+        let staged = StagedFile::write(target, &bytes, false)?;
+        drop(bytes);
+        self.check(target, staged, verify)
+    }
+
+    /// Reads `staged` back, verifies it (syncing it meanwhile in a durable
+    /// transaction) and keeps it for the commit.
+    fn check(
+        &mut self,
+        target: &Target,
+        staged: StagedFile,
+        verify: impl FnOnce(&[u8]) -> Result<(), String>,
+    ) -> Result<(), Error> {
         let check = || -> Result<(), Error> {
             let read = staged.read_back()?;
             verify(&read).map_err(|why| Error::Verification {

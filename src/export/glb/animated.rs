@@ -21,9 +21,10 @@
 //!   target node; Blender 5.0's importer reads them).
 //!
 //! `gltf` 1.4 knows neither `COLOR_0` in morph targets nor `KHR_animation_pointer`: both
-//! are written into the JSON after serialising, and the read-back check imports a copy
-//! without the pointer channels through the `gltf` crate, then reads the targets and the
-//! pointer channels from the JSON chunk and their accessors through the imported document.
+//! are written into the JSON after serialising, and the read-back check gives the `gltf`
+//! crate the JSON without the pointer channels and the BIN chunk where it lies in the
+//! bytes read (no copy of it), then reads the targets and the pointer channels from the
+//! JSON chunk and their accessors through that document.
 //!
 
 use super::*;
@@ -323,7 +324,7 @@ pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String>
             .push(ANIMATION_POINTER.into());
     }
     let json_text = serde_json::to_string(&value).map_err(|e| e.to_string())?;
-    Ok(glb_container(json_text.as_bytes(), &built.bin.data))
+    Ok(glb_container_owned(json_text.as_bytes(), built.bin.data))
 }
 
 /// Reads an animated dome back and checks that it holds exactly `content`: the base
@@ -333,23 +334,20 @@ pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String>
 /// targets values, one-hot) and the sun's rotations.
 pub fn verify_animated(bytes: &[u8], content: &AnimatedContent<'_>) -> Result<(), String> {
     check_shape(content)?;
-    let chunk = json_chunk(bytes).ok_or("no JSON chunk")?;
-    let value: serde_json::Value = serde_json::from_slice(chunk).map_err(|e| e.to_string())?;
+    let glb = gltf::binary::Glb::from_slice(bytes).map_err(|e| format!("gltf import: {e}"))?;
+    let value: serde_json::Value = serde_json::from_slice(&glb.json).map_err(|e| e.to_string())?;
     let pointers = pointer_channels(&value);
-    let (doc, buffers) = {
-        let core = if pointers.is_empty() {
-            bytes.to_vec()
-        } else {
-            without_pointer_channels(&value, bytes)?
-        };
-        let gltf = gltf::Gltf::from_slice(&core).map_err(|e| format!("gltf import: {e}"))?;
-        let buffers = gltf::import_buffers(&gltf.document, None, gltf.blob)
-            .map_err(|e| format!("gltf import: {e}"))?;
-        (gltf.document, buffers)
-    };
+    // The BIN chunk is read where it lies in `bytes` (no copy: it holds every target);
+    // the `gltf` crate reads the JSON without the pointer channels.
+    let root: json::Root = match pointers.is_empty() {
+        true => serde_json::from_value(value.clone()),
+        false => serde_json::from_value(without_pointer_channels(&value)?),
+    }
+    .map_err(|e| format!("gltf import: {e}"))?;
+    let (doc, buffers) = verify::read_glb(root, glb.bin)?;
     verify::verify_document(&doc, &buffers, &content.base)?;
     let k = content.keyframes.len();
-    let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(|d| &d.0[..]);
+    let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).copied();
     let gmesh = doc.meshes().next().ok_or("no mesh")?;
     if k == 1 {
         if doc.animations().count() != 0 || gmesh.weights().is_some() {
@@ -498,9 +496,9 @@ fn pointer_channels(value: &serde_json::Value) -> Vec<(usize, String)> {
         .unwrap_or_default()
 }
 
-/// The same GLB with the pointer channels (and their samplers, which are last) taken
-/// out of the JSON, for the `gltf` crate, which does not know the extension.
-fn without_pointer_channels(value: &serde_json::Value, bytes: &[u8]) -> Result<Vec<u8>, String> {
+/// The JSON with the pointer channels (and their samplers, which are last) taken out,
+/// for the `gltf` crate, which does not know the extension.
+fn without_pointer_channels(value: &serde_json::Value) -> Result<serde_json::Value, String> {
     let mut v = value.clone();
     let anim = &mut v["animations"][0];
     let channels = anim["channels"].as_array_mut().ok_or("no channels")?;
@@ -513,12 +511,7 @@ fn without_pointer_channels(value: &serde_json::Value, bytes: &[u8]) -> Result<V
     if let Some(used) = v["extensionsUsed"].as_array_mut() {
         used.retain(|e| e != ANIMATION_POINTER);
     }
-    let text = serde_json::to_vec(&v).map_err(|e| e.to_string())?;
-    let json_len = u32::from_le_bytes(bytes[12..16].try_into().map_err(|_| "short GLB")?);
-    let bin = bytes
-        .get(20 + json_len as usize + 8..)
-        .ok_or("the GLB has no BIN chunk")?;
-    Ok(glb_container(&text, bin))
+    Ok(v)
 }
 
 /// Checks the sun light's pointer channels: intensity then colour, LINEAR, the keyframe
@@ -527,7 +520,7 @@ fn verify_pointer_channels(
     value: &serde_json::Value,
     pointers: &[(usize, String)],
     doc: &gltf::Document,
-    buffers: &[gltf::buffer::Data],
+    buffers: &[&[u8]],
     content: &AnimatedContent<'_>,
 ) -> Result<(), String> {
     let Some(sun) = content.sun else {
@@ -546,7 +539,7 @@ fn verify_pointer_channels(
     {
         return Err(format!("{ANIMATION_POINTER} is not in extensionsUsed"));
     }
-    let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(|d| &d.0[..]);
+    let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).copied();
     let anim = &value["animations"][0];
     let read = |index: &serde_json::Value| -> Result<Vec<f32>, String> {
         let a = index
@@ -583,11 +576,4 @@ fn verify_pointer_channels(
         }
     }
     Ok(())
-}
-
-/// The JSON chunk of a GLB container (glTF 2.0 §4.4).
-fn json_chunk(bytes: &[u8]) -> Option<&[u8]> {
-    let len = u32::from_le_bytes(bytes.get(12..16)?.try_into().ok()?) as usize;
-    (bytes.get(16..20)? == b"JSON").then_some(())?;
-    bytes.get(20..20 + len)
 }

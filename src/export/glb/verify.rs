@@ -7,18 +7,61 @@ use super::*;
 /// `content`: structure, counts, positions, index range and winding, stored colours
 /// (exact), texture coordinates, the decoded texture, and the provenance extras.
 pub fn verify(bytes: &[u8], content: &DomeContent<'_>) -> Result<(), String> {
-    // The document (validated) and its buffers as `gltf::import_slice` reads them; the
-    // texture is decoded below by `png::verify`, which compares it row by row.
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| format!("gltf import: {e}"))?;
-    let buffers = gltf::import_buffers(&gltf.document, None, gltf.blob)
-        .map_err(|e| format!("gltf import: {e}"))?;
-    verify_document(&gltf.document, &buffers, content)
+    // The document (validated) and its buffers as `gltf::import_slice` reads them (the
+    // BIN chunk borrowed, not copied); the texture is decoded below by `png::verify`, which compares it row by row.
+    let glb = gltf::binary::Glb::from_slice(bytes).map_err(|e| format!("gltf import: {e}"))?;
+    let root = json::deserialize::from_slice(&glb.json).map_err(|e| format!("gltf import: {e}"))?;
+    let (doc, buffers) = read_glb(root, glb.bin)?;
+    verify_document(&doc, &buffers, content)
+}
+
+/// The document and buffers of a GLB read back, as `gltf::Gltf::from_slice` and
+/// `gltf::import_buffers` give them (the document validated; one buffer, the BIN chunk,
+/// at least as long as it says) but borrowing the BIN chunk rather than copying it:
+/// an animated dome's chunk is most of its memory. `root` is the JSON chunk, parsed
+/// (the animated verifier takes out what the `gltf` crate does not know first).
+pub(super) fn read_glb<'a>(
+    root: json::Root,
+    bin: Option<std::borrow::Cow<'a, [u8]>>,
+) -> Result<(gltf::Document, Vec<&'a [u8]>), String> {
+    let doc = gltf::Document::from_json(root).map_err(|e| format!("gltf import: {e}"))?;
+    let bin = match bin {
+        Some(std::borrow::Cow::Borrowed(b)) => Some(b),
+        // `Glb::from_slice` borrows its chunks; an owned one would not outlive this call.
+        Some(std::borrow::Cow::Owned(_)) => {
+            return Err("gltf import: the BIN chunk is not borrowed".into())
+        }
+        None => None,
+    };
+    let mut buffers = Vec::new();
+    let mut blob = bin;
+    for buffer in doc.buffers() {
+        let data = match buffer.source() {
+            gltf::buffer::Source::Bin => blob.take().ok_or("gltf import: missing BIN chunk")?,
+            gltf::buffer::Source::Uri(_) => {
+                return Err(format!(
+                    "gltf import: buffer {} is outside the file",
+                    buffer.index()
+                ))
+            }
+        };
+        if data.len() < buffer.length() {
+            return Err(format!(
+                "gltf import: buffer {} is {} bytes, shorter than its byteLength {}",
+                buffer.index(),
+                data.len(),
+                buffer.length()
+            ));
+        }
+        buffers.push(data);
+    }
+    Ok((doc, buffers))
 }
 
 /// [`verify`] of a document already read, with its buffers.
 pub(super) fn verify_document(
     doc: &gltf::Document,
-    buffers: &[gltf::buffer::Data],
+    buffers: &[&[u8]],
     content: &DomeContent<'_>,
 ) -> Result<(), String> {
     let mesh = content.mesh;
@@ -67,7 +110,7 @@ pub(super) fn verify_document(
         return Err("expected one triangle primitive".into());
     }
     let prim = &prims[0];
-    let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+    let reader = prim.reader(|b| buffers.get(b.index()).copied());
 
     let positions: Vec<[f32; 3]> = reader.read_positions().ok_or("no POSITION")?.collect();
     if positions != mesh.positions {
@@ -227,7 +270,7 @@ enum Facing {
 /// indices, extras, an unlit material, and every triangle facing as `facing` says.
 fn verify_coloured_mesh(
     doc: &gltf::Document,
-    buffers: &[gltf::buffer::Data],
+    buffers: &[&[u8]],
     name: &str,
     t: &TerrainContent<'_>,
     facing: Facing,
@@ -253,7 +296,7 @@ fn verify_coloured_mesh(
     if !prim.material().unlit() {
         return Err(format!("{name} material is not unlit"));
     }
-    let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+    let reader = prim.reader(|b| buffers.get(b.index()).copied());
     let positions: Vec<[f32; 3]> = reader
         .read_positions()
         .ok_or_else(|| format!("{name} has no POSITION"))?

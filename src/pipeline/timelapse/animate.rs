@@ -364,8 +364,10 @@ pub fn write_animation(
         }),
     };
     let bytes = animated::encode_animated(&content).map_err(Error::Encode)?;
+    let file_bytes = bytes.len();
+    // The encoded file is dropped once written: the read-back is all that is verified.
     let mut tx = Transaction::new();
-    tx.stage(&target, &bytes, |read| {
+    tx.stage_owned(&target, bytes, |read| {
         animated::verify_animated(read, &content)
     })?;
     tx.commit()?;
@@ -378,7 +380,7 @@ pub fn write_animation(
         path: options.path.clone(),
         frames,
         gaps,
-        bytes: bytes.len(),
+        bytes: file_bytes,
         bytes_per_keyframe,
         elapsed: started.elapsed(),
     })
