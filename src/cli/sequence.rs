@@ -73,23 +73,6 @@ pub(super) fn validate_timelapse(
         offset,
     )
     .map_err(|e| usage(&e))?;
-    let workers = if t.jobs == 0 { parallelism } else { t.jobs } as u64;
-    let mut est = domegen::pipeline::budget::Estimate::default();
-    {
-        use domegen::pipeline::budget as b;
-        let v = settings.dome.vertex_count();
-        est.add(format!("mesh {v} vertices"), v * b::MESH_BYTES_PER_VERTEX);
-        let texels = settings
-            .texture
-            .map_or(0, |t| t.width() as u64 * t.height() as u64);
-        est.add(
-            format!("{workers} workers x one frame"),
-            workers.saturating_mul(
-                v * b::FRAME_BYTES_PER_VERTEX + texels * b::TEXTURE_BYTES_PER_TEXEL,
-            ),
-        );
-    }
-    check_memory(&est, memory_limit(&t.dome.max_memory)?)?;
     let shard = match t.shard.as_deref() {
         Some(s) => {
             let (k, n) = parse_shard(s)?;
@@ -111,6 +94,41 @@ pub(super) fn validate_timelapse(
         }
         Some(path) => Some(validate_animate(&t, path, &sequence, &model, &settings)?),
     };
+    let workers = if t.jobs == 0 { parallelism } else { t.jobs } as u64;
+    let mut est = domegen::pipeline::budget::Estimate::default();
+    {
+        use domegen::pipeline::budget as b;
+        let v = settings.dome.vertex_count();
+        est.add(format!("mesh {v} vertices"), v * b::MESH_BYTES_PER_VERTEX);
+        let texels = settings
+            .texture
+            .map_or(0, |t| t.width() as u64 * t.height() as u64);
+        est.add(
+            format!("{workers} workers x one frame"),
+            workers.saturating_mul(
+                v * b::FRAME_BYTES_PER_VERTEX + texels * b::TEXTURE_BYTES_PER_TEXEL,
+            ),
+        );
+        if let Some((a, keyframes)) = &animate {
+            use domegen::export::glb::animated::MorphEncoding;
+            let per_keyframe = match a.morph_encoding {
+                MorphEncoding::Float => b::KEYFRAME_FLOAT_BYTES_PER_VERTEX,
+                MorphEncoding::Snorm16 => b::KEYFRAME_SNORM16_BYTES_PER_VERTEX,
+            };
+            est.add(
+                format!(
+                    "animated file {keyframes} keyframes x {v} vertices ({})",
+                    a.morph_encoding.name()
+                ),
+                (*keyframes as u64)
+                    .saturating_mul(v)
+                    .saturating_mul(per_keyframe)
+                    .saturating_add(v * b::DOME_BYTES_PER_VERTEX),
+            );
+        }
+    }
+    check_memory(&est, memory_limit(&t.dome.max_memory)?)?;
+    let animate = animate.map(|(a, _)| a);
     let write_frames = animate.is_none() || typed(m, "out_dir");
     if animate.is_some() && !write_frames && t.resume {
         return Err("--resume keeps frames in --out-dir, and --animate alone writes no frames: add --out-dir DIR to write (and resume) the frame folder too".into());
@@ -154,14 +172,15 @@ pub(super) fn validate_timelapse(
     })
 }
 
-/// `--animate`: refuses what an animated file cannot hold, before any work.
+/// `--animate`: refuses what an animated file cannot hold, before any work; the options
+/// and the number of keyframes.
 fn validate_animate(
     t: &TimelapseFlags,
     path: &std::path::Path,
     sequence: &timelapse::Sequence,
     model: &Model,
     settings: &DomeSettings,
-) -> Result<timelapse::animate::AnimateOptions, String> {
+) -> Result<(timelapse::animate::AnimateOptions, usize), String> {
     use domegen::export::glb::animated::MorphEncoding;
     if t.shard.is_some() {
         return Err("--shard splits the frames between runs, and --animate needs every keyframe in one file: leave out --shard (shard the frame folder in separate runs without --animate)".into());
@@ -175,11 +194,13 @@ fn validate_animate(
     check_extension("--animate", path, &["glb"])?;
     timelapse::animate::check_rate(t.animate_rate).map_err(|e| usage(&e))?;
     domegen::export::stage::check_output_path(path).map_err(|e| format!("--animate {e}"))?;
-    timelapse::animate::keyframe_frames(sequence, model, t.night).map_err(|e| match e {
-        Error::Parameter(p) => usage(&p),
-        other => other.to_string(),
-    })?;
-    Ok(timelapse::animate::AnimateOptions {
+    let keyframes = timelapse::animate::keyframe_frames(sequence, model, t.night)
+        .map_err(|e| match e {
+            Error::Parameter(p) => usage(&p),
+            other => other.to_string(),
+        })?
+        .len();
+    let options = timelapse::animate::AnimateOptions {
         path: path.to_path_buf(),
         rate_s_per_hour: t.animate_rate,
         morph_encoding: match t.animate_encoding.as_str() {
@@ -189,7 +210,8 @@ fn validate_animate(
         sun_light: t.dome.sun_light,
         night: t.night,
         threads: t.jobs,
-    })
+    };
+    Ok((options, keyframes))
 }
 
 pub(super) fn run_timelapse(t: &TimelapseArgs) -> Result<String, Error> {

@@ -15,6 +15,14 @@
 //! | preview: image, PNG, read-back, decoded copy | 16 per pixel |
 //! | procedural terrain: heights, mesh, colours, GLB share | 400 per sample |
 //! | time-lapse: the mesh once (64 per vertex) plus, per worker, one frame's colours, GLB and read-back (260 per vertex) and texture | |
+//! | animated file (`--animate`): the base dome as a single dome (320 per vertex) plus, per keyframe, its colours (12) and its morph target (12 float, 8 snorm16) once, in the encoded file or, after it is written and dropped, in the read-back | 28 (float) or 24 (snorm16) per vertex per keyframe |
+//!
+//! The animated file's figures are measured on a 2-core AMD EPYC (KVM, 23 GiB) with
+//! `/usr/bin/time -v domegen timelapse --lat 0 --lon 0 --date 2020-03-20 --utc-offset Z
+//! --step 384s --night --segments 1024 --rings 256 --animate-encoding float --animate
+//! a.glb`: 225 keyframes × 262 145 vertices, maximum resident set 1 439 884 KiB, 25.0
+//! bytes per vertex per keyframe with everything else included (1 209 528 KiB, 21.0,
+//! with `--animate-encoding snorm16`; 366 952 and 309 776 KiB at 512 × 128).
 
 /// Bytes per dome vertex of a single dome.
 pub const DOME_BYTES_PER_VERTEX: u64 = 320;
@@ -22,6 +30,10 @@ pub const DOME_BYTES_PER_VERTEX: u64 = 320;
 pub const MESH_BYTES_PER_VERTEX: u64 = 64;
 /// Bytes per dome vertex per time-lapse worker (one frame in flight).
 pub const FRAME_BYTES_PER_VERTEX: u64 = 260;
+/// Bytes per dome vertex per keyframe of an animated file with float displacements.
+pub const KEYFRAME_FLOAT_BYTES_PER_VERTEX: u64 = 28;
+/// Bytes per dome vertex per keyframe of an animated file with snorm16 displacements.
+pub const KEYFRAME_SNORM16_BYTES_PER_VERTEX: u64 = 24;
 /// Bytes per texel of a texture.
 pub const TEXTURE_BYTES_PER_TEXEL: u64 = 16;
 /// Bytes per pixel of an environment map.

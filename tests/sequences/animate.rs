@@ -661,3 +661,116 @@ fn max_error_animation_is_on_the_frames_mesh() {
         "the file names the chosen mesh's segments"
     );
 }
+
+/// Runs domegen with `args` in `dir` (output discarded) and returns its exit code and
+/// peak resident memory, bytes: the child's own `ru_maxrss` from `wait4`, so that other
+/// tests' children running meanwhile do not count.
+#[cfg(target_os = "linux")]
+#[allow(clippy::zombie_processes)] // reaped by wait4, which std's Child does not see
+fn peak_rss(args: &[&str], dir: &Path) -> (i32, u64) {
+    use std::process::{Command, Stdio};
+    let child = Command::new(env!("CARGO_BIN_EXE_domegen"))
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("run domegen");
+    let pid = child.id() as libc::pid_t;
+    let mut status = 0;
+    // SAFETY: a zeroed rusage is valid; wait4 fills it for our own child `pid`.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    let waited = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+    assert_eq!(waited, pid, "wait4: {}", std::io::Error::last_os_error());
+    assert!(libc::WIFEXITED(status), "domegen {args:?} did not exit");
+    // Linux gives ru_maxrss in KiB.
+    (libc::WEXITSTATUS(status), usage.ru_maxrss as u64 * 1024)
+}
+
+/// The estimate in a memory refusal, bytes: `needs an estimated 1.5 GiB of memory`.
+fn estimate_in(err: &str) -> u64 {
+    let rest = err
+        .split("needs an estimated ")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no estimate in {err}"));
+    let mut words = rest.split_whitespace();
+    let value: f64 = words.next().unwrap().parse().unwrap();
+    let scale = match words.next().unwrap() {
+        "B" => 1u64,
+        "KiB" => 1 << 10,
+        "MiB" => 1 << 20,
+        "GiB" => 1 << 30,
+        "TiB" => 1 << 40,
+        u => panic!("unit {u} in {err}"),
+    };
+    (value * scale as f64) as u64
+}
+
+/// The memory pre-flight counts the animated file's keyframes: for a 225-keyframe day
+/// of float displacements on a 512 × 128 dome, the estimate (read from the refusal
+/// under a tiny `--max-memory`, which writes nothing) is at least the peak resident
+/// memory measured when the same run goes ahead, and within a few times of it.
+#[cfg(target_os = "linux")]
+#[test]
+fn memory_estimate_bounds_the_animated_runs_peak() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let args = [
+        "timelapse",
+        "--lat",
+        "0",
+        "--lon",
+        "0",
+        "--date",
+        "2020-03-20",
+        "--utc-offset",
+        "Z",
+        "--step",
+        "384s",
+        "--night",
+        "--segments",
+        "512",
+        "--rings",
+        "128",
+        "--animate-encoding",
+        "float",
+        "--animate",
+        "day.glb",
+        "--no-progress",
+    ];
+    let mut tiny = args.to_vec();
+    tiny.extend(["--max-memory", "1M"]);
+    let err = refused(&tiny, d);
+    assert!(err.contains("--max-memory 1M"), "{err}");
+    assert!(
+        std::fs::read_dir(d).unwrap().next().is_none(),
+        "a refused run writes nothing"
+    );
+    let estimate = estimate_in(&err);
+    let (code, peak) = peak_rss(&args, d);
+    assert_eq!(code, 0, "the run itself succeeds");
+    assert!(d.join("day.glb").is_file());
+    let mib = |b: u64| b as f64 / (1 << 20) as f64;
+    eprintln!(
+        "estimate {:.1} MiB, measured peak {:.1} MiB ({err})",
+        mib(estimate),
+        mib(peak)
+    );
+    assert!(
+        estimate >= peak,
+        "the estimate {:.1} MiB is below the measured peak {:.1} MiB: {err}",
+        mib(estimate),
+        mib(peak)
+    );
+    assert!(
+        estimate <= 3 * peak,
+        "the estimate {:.1} MiB is over 3 x the measured peak {:.1} MiB: {err}",
+        mib(estimate),
+        mib(peak)
+    );
+    assert!(
+        err.contains("225 keyframes"),
+        "the parts name the keyframes: {err}"
+    );
+}
