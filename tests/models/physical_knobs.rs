@@ -100,3 +100,85 @@ fn the_cli_records_the_knobs_and_refuses_them_for_the_fits() {
     );
     assert!(!dir.path().join("p.glb").exists());
 }
+
+/// Each table's build is bounded, in texels and in work (texels × samples per ray, ×
+/// directions for the multiple scattering), so that the largest accepted knobs finish
+/// in the time `--help` states: knobs beyond a bound are refused naming the table's
+/// knobs, the bound and the reason; the presets, the tests' values and the bounds
+/// themselves are accepted.
+#[test]
+fn table_builds_beyond_their_bounds_are_refused() {
+    use domegen::Parameter;
+    let base = Quality::Default.knobs();
+    for (list, value, allowed) in [
+        (
+            "sky-view=8192x8192x8192",
+            "sky-view=8192x8192x8192",
+            "32768",
+        ),
+        (
+            "sky-view=4096x4096x4096",
+            "sky-view=4096x4096x4096",
+            "32768",
+        ),
+        (
+            "multiple=8192x8192,multiple-directions=8192,multiple-steps=8192",
+            "multiple=8192x8192",
+            "16384",
+        ),
+        (
+            "transmittance=8192x8192,bins=48",
+            "transmittance=8192x8192",
+            "262144",
+        ),
+        // One texel, or one sample, over each bound.
+        ("transmittance=512x513", "transmittance=512x513", "262144"),
+        (
+            "transmittance=256x256,transmittance-steps=513",
+            "transmittance-steps=513",
+            "33554432",
+        ),
+        ("multiple=128x129", "multiple=128x129", "16384"),
+        (
+            "multiple=64x65,multiple-directions=8192,multiple-steps=1",
+            "multiple=64x65,multiple-directions=8192",
+            "33554432",
+        ),
+        ("sky-view=4x4096x4097", "sky-view=4x4096x4097", "32768"),
+        (
+            "sky-view=64x128x128,sky-view-steps=129",
+            "sky-view-steps=129",
+            "2097152",
+        ),
+    ] {
+        let e = base.with_overrides(list).unwrap_err();
+        assert_eq!(e.parameter, Parameter::Knobs, "{list}: {e}");
+        assert!(e.value.contains(value), "{list}: value {:?}", e.value);
+        assert!(
+            e.allowed.contains(allowed),
+            "{list}: allowed {:?}",
+            e.allowed
+        );
+        assert!(
+            e.why.contains("2-core") && e.why.contains(" s "),
+            "{list}: the reason states the time: {:?}",
+            e.why
+        );
+    }
+    for q in Quality::ALL {
+        assert_eq!(q.knobs().with_overrides("").unwrap(), q.knobs(), "{q}");
+    }
+    let largest = "bins=48,transmittance=256x256,transmittance-steps=512,multiple=128x128,multiple-directions=2048,multiple-steps=1,sky-view=64x256x256,sky-view-steps=64";
+    base.with_overrides(largest).unwrap();
+    for list in [
+        "transmittance=512x512,transmittance-steps=128",
+        "multiple=64x64,multiple-directions=8192,multiple-steps=1",
+        "sky-view=2x8192x8192,sky-view-steps=64",
+    ] {
+        base.with_overrides(list).unwrap();
+    }
+    Quality::Reference
+        .knobs()
+        .with_overrides("multiple-steps=64")
+        .unwrap();
+}

@@ -354,6 +354,93 @@ fn item_6_memory_is_estimated_before_any_work() {
     assert!(help.contains("16,777,216"), "the vertex cap is in --help");
 }
 
+/// Runs domegen, failing (and killing it) if it has not exited within a minute: the
+/// refusals below take milliseconds, and a regression must not hang the suite.
+fn within_a_minute(args: &[&str], dir: &Path) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_domegen"))
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if t0.elapsed() > Duration::from_secs(60) {
+            child.kill().unwrap();
+            child.wait().unwrap();
+            panic!("{args:?} still running after a minute: not refused before the work");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+/// `--knobs` whose tables would take too long (or too much memory) to build are refused
+/// before any work: exit 2, naming `--knobs`, the value, the allowed range and the
+/// reason, for one dome and for a time-lapse; nothing is written.
+#[test]
+fn knobs_beyond_the_table_bounds_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for (knobs, value, bound) in [
+        (
+            "sky-view=8192x8192x8192",
+            "sky-view=8192x8192x8192",
+            "32768",
+        ),
+        (
+            "sky-view=4096x4096x4096",
+            "sky-view=4096x4096x4096",
+            "32768",
+        ),
+        (
+            "multiple=8192x8192,multiple-directions=8192,multiple-steps=8192",
+            "multiple=8192x8192",
+            "16384",
+        ),
+        (
+            "transmittance=8192x8192,bins=48",
+            "transmittance=8192x8192",
+            "262144",
+        ),
+    ] {
+        let single = [
+            "--model",
+            "physical",
+            "--knobs",
+            knobs,
+            "--max-memory",
+            "100M",
+            "out.glb",
+        ];
+        let sequence = tl(&["--model", "physical", "--knobs", knobs, "--out-dir", "f"]);
+        for args in [&single[..], &sequence[..]] {
+            let o = within_a_minute(args, d);
+            let e = err(&o);
+            assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+            for needle in ["--knobs", value, bound, "2-core"] {
+                assert!(e.contains(needle), "{args:?}: stderr lacks {needle:?}: {e}");
+            }
+            assert!(
+                !e.contains("--max-memory"),
+                "refused for time, not memory: {e}"
+            );
+        }
+    }
+    assert!(
+        std::fs::read_dir(d).unwrap().next().is_none(),
+        "nothing written"
+    );
+    let help = String::from_utf8_lossy(&domegen(&["--help"], d).stdout).into_owned();
+    let flat = help.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        flat.contains("2-core") && flat.contains("32768"),
+        "--help states the bounds and their time: {flat}"
+    );
+}
+
 #[test]
 fn item_7_environment_maps_read_back_at_both_ends_of_the_range() {
     // The largest map (16384 x 8192) is too slow for the suite: its decoder limits are

@@ -179,13 +179,155 @@ impl Knobs {
     }
 }
 
-/// The keys of [`Knobs::with_overrides`], as `--knobs` lists them.
-pub const KNOB_KEYS: &str = "bins=N (12-48), transmittance=MUxR, transmittance-steps=N, multiple=MU_SxR, multiple-directions=N, multiple-steps=N, sky-view=AZIMUTHxUPxDOWN, sky-view-steps=N (sizes 2-8192, directions 4-8192, steps 1-8192)";
+/// The keys of [`Knobs::with_overrides`], as `--knobs` lists them, with each value's
+/// range and each table's bounds ([`TABLE_BOUNDS`]).
+pub const KNOB_KEYS: &str = "bins=N (12-48), transmittance=MUxR, transmittance-steps=N, multiple=MU_SxR, multiple-directions=N, multiple-steps=N, sky-view=AZIMUTHxUPxDOWN, sky-view-steps=N (sizes 2-8192, directions 4-8192, steps 1-8192; per table at most transmittance MUxR 262144 texels and texels x steps 33554432, multiple MU_SxR 16384 texels and texels x directions x steps 33554432, sky-view AZIMUTHx(UP+DOWN) 32768 texels and texels x steps 2097152: at these bounds, with 48 bins, the tables take about 38 s of CPU time on a 2-core AMD EPYC, the sky-view table 3 s of it per sun)";
+
+/// One table's build: its texels and its work (texels × samples per ray, × directions
+/// for the multiple-scattering table), what [`TableBound`] bounds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TableSize {
+    /// The table's knobs as `--knobs` spells them (`sky-view=32x48x16,sky-view-steps=40`).
+    pub knobs: String,
+    /// Its texels as the knob gives them (`32x48x16`).
+    pub shape: String,
+    /// Texels (each holds all 48 bins' slots, whatever `bins` is).
+    pub texels: u64,
+    /// Texels × samples per ray (× directions).
+    pub work: u64,
+}
+
+/// The bound on one table's build, so that the largest accepted knobs finish in a
+/// known time: at most `max_texels` texels and `max_work` work ([`TableSize`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TableBound {
+    /// The table's name in messages.
+    pub table: &'static str,
+    /// What its texels are.
+    pub texels_are: &'static str,
+    /// What its work is.
+    pub work_is: &'static str,
+    /// The most texels.
+    pub max_texels: u64,
+    /// The most work.
+    pub max_work: u64,
+    /// Its build's CPU time at the bounds, seconds (the slowest case measured, 48 bins).
+    pub cpu_seconds: f64,
+    /// `per sun` where the table is built per sky, else empty.
+    pub per: &'static str,
+}
+
+/// The bounds of the transmittance, multiple-scattering and sky-view tables (in the
+/// order of [`Knobs::table_sizes`]): 2 ×, 1.6 × and 1.6 × the `reference` preset's work
+/// (16777216, 20971520 and 1310720 texels × samples), 4 ×, 4 × and 3.2 × its texels.
+/// CPU times at the bounds (user time: on a shared machine it is steadier than the wall
+/// time, which both cores roughly halve), the slowest case of each, on a 2-core AMD
+/// EPYC (Zen, KVM), `domegen --model physical --quality draft --knobs bins=48,…
+/// --ground-albedo 1 --segments 8 o.glb`: `transmittance=512x512,transmittance-steps=128`
+/// 2.0 s (`256x256` with 512 steps 1.7 s, `128x64` with 4096 1.8 s);
+/// `multiple=64x64,multiple-directions=8192,multiple-steps=1` 32.1 s (`128x128` with
+/// 2048 directions and 1 step 26.6 s without the ground); `sky-view=64x256x256,
+/// sky-view-steps=64` 2.0 s, 3.0 s with `--altitude 50000`. All three at once, with
+/// `--ground-albedo 1`: 35.9 s (the `reference` preset: 17.8 s).
+pub const TABLE_BOUNDS: [TableBound; 3] = [
+    TableBound {
+        table: "transmittance",
+        texels_are: "MU x R",
+        work_is: "texels x transmittance-steps",
+        max_texels: 1 << 18,
+        max_work: 1 << 25,
+        cpu_seconds: 3.0,
+        per: "",
+    },
+    TableBound {
+        table: "multiple-scattering",
+        texels_are: "MU_S x R",
+        work_is: "texels x multiple-directions x multiple-steps",
+        max_texels: 1 << 14,
+        max_work: 1 << 25,
+        cpu_seconds: 32.0,
+        per: "",
+    },
+    TableBound {
+        table: "sky-view",
+        texels_are: "AZIMUTH x (UP + DOWN)",
+        work_is: "texels x sky-view-steps",
+        max_texels: 1 << 15,
+        max_work: 1 << 21,
+        cpu_seconds: 3.0,
+        per: " per sun",
+    },
+];
+
+impl TableBound {
+    /// Checks one table's size, refusing it naming its knobs, the bound and the time.
+    pub fn check(&self, size: &TableSize) -> Result<(), crate::error::ParameterError> {
+        use crate::error::{Parameter, ParameterError};
+        if size.texels <= self.max_texels && size.work <= self.max_work {
+            return Ok(());
+        }
+        Err(ParameterError::new(
+            Parameter::Knobs,
+            &size.knobs,
+            format!(
+                "of the {} table: {} at most {} texels, and {} at most {}",
+                self.table, self.texels_are, self.max_texels, self.work_is, self.max_work
+            ),
+            format!(
+                "these give {} texels and {} {}; the table's build time and memory grow with them, and at the bounds it takes about {} s of CPU time{} on a 2-core AMD EPYC",
+                size.texels, self.work_is, size.work, self.cpu_seconds, self.per
+            ),
+        ))
+    }
+}
+
+impl Knobs {
+    /// The transmittance, multiple-scattering and sky-view tables these knobs build,
+    /// clamped as the model clamps them ([`Knobs::clamped`]).
+    pub fn table_sizes(self) -> [TableSize; 3] {
+        let k = self.clamped();
+        let t = (k.transmittance_mu * k.transmittance_r) as u64;
+        let m = &k.multiple;
+        let mt = (m.mu_s * m.r) as u64;
+        let s = &k.sky_view;
+        let st = (s.azimuth * (s.up + s.down)) as u64;
+        [
+            TableSize {
+                knobs: format!(
+                    "transmittance={}x{},transmittance-steps={}",
+                    k.transmittance_mu, k.transmittance_r, k.transmittance_steps
+                ),
+                shape: format!("{}x{}", k.transmittance_mu, k.transmittance_r),
+                texels: t,
+                work: t * k.transmittance_steps as u64,
+            },
+            TableSize {
+                knobs: format!(
+                    "multiple={}x{},multiple-directions={},multiple-steps={}",
+                    m.mu_s, m.r, m.directions, m.steps
+                ),
+                shape: format!("{}x{}", m.mu_s, m.r),
+                texels: mt,
+                work: mt * m.directions as u64 * m.steps as u64,
+            },
+            TableSize {
+                knobs: format!(
+                    "sky-view={}x{}x{},sky-view-steps={}",
+                    s.azimuth, s.up, s.down, s.steps
+                ),
+                shape: format!("{}x{}x{}", s.azimuth, s.up, s.down),
+                texels: st,
+                work: st * s.steps as u64,
+            },
+        ]
+    }
+}
 
 impl Knobs {
     /// These knobs with some replaced from a list `key=value,…` (keys in [`KNOB_KEYS`]);
     /// each value is checked against its range (the same as [`Knobs::clamped`]'s),
-    /// never clamped silently.
+    /// never clamped silently, and each table the result builds against its
+    /// [`TABLE_BOUNDS`] entry, which bounds its build time and memory.
     pub fn with_overrides(self, list: &str) -> Result<Self, crate::error::ParameterError> {
         use crate::error::{Parameter, ParameterError};
         let bad =
@@ -233,6 +375,28 @@ impl Knobs {
                 other => return Err(bad(item, format!("unknown knob {other:?}"))),
             }
         }
+        for (bound, size) in TABLE_BOUNDS.iter().zip(k.table_sizes()) {
+            bound.check(&size)?;
+        }
         Ok(k)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_are_within_the_bounds_the_keys_state() {
+        for q in Quality::ALL {
+            for (b, size) in TABLE_BOUNDS.iter().zip(q.knobs().table_sizes()) {
+                assert!(b.check(&size).is_ok(), "{q}: {size:?}");
+            }
+        }
+        for b in TABLE_BOUNDS {
+            for n in [b.max_texels, b.max_work] {
+                assert!(KNOB_KEYS.contains(&format!(" {n}")), "{n} in {KNOB_KEYS}");
+            }
+        }
     }
 }
