@@ -273,12 +273,41 @@ fn model_kind(name: &str) -> ModelKind {
         .unwrap_or_default()
 }
 
+/// The model to build once the run is accepted: its kind and checked conditions.
+#[derive(Debug, Clone, Copy)]
+struct ModelPlan {
+    kind: ModelKind,
+    conditions: Conditions,
+}
+
+impl ModelPlan {
+    /// Builds the model (the physical model's tables): after the memory pre-flight.
+    fn build(self) -> Result<Model, String> {
+        Model::new(self.kind, self.conditions).map_err(|e| usage(&e))
+    }
+
+    /// Adds the physical model's tables to `est`, with `skies` sky-view tables held at
+    /// once (`skies_are` says whose); nothing for the other models.
+    fn add_tables(
+        &self,
+        est: &mut domegen::pipeline::budget::Estimate,
+        skies: u64,
+        skies_are: &str,
+    ) {
+        if self.kind == ModelKind::Physical {
+            let c = &self.conditions;
+            est.add_physical_tables(c.knobs.unwrap_or(c.quality.knobs()), skies, skies_are);
+        }
+    }
+}
+
 /// `default_altitude_m`: the observer's altitude when `--altitude` is not given (0 for
-/// one dome, `--elevation` in a time-lapse).
+/// one dome, `--elevation` in a time-lapse). Everything is checked; the model is built
+/// later ([`ModelPlan::build`]), once the memory pre-flight has accepted the run.
 fn dome_settings(
     raw: &DomeFlags,
     default_altitude_m: f64,
-) -> Result<(Model, DomeSettings), String> {
+) -> Result<(ModelPlan, DomeSettings), String> {
     let texture = raw
         .texture
         .as_deref()
@@ -340,8 +369,9 @@ fn dome_settings(
             None => None,
         },
     };
-    let model = Model::new(model_kind(&raw.model), conditions).map_err(|e| usage(&e))?;
-    Ok((model, settings))
+    let kind = model_kind(&raw.model);
+    Model::check(kind, &conditions).map_err(|e| usage(&e))?;
+    Ok((ModelPlan { kind, conditions }, settings))
 }
 
 fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
@@ -394,9 +424,8 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
     }
     let (theta, phi) = parse_sun(&raw.sun)?;
     let (model, settings) = dome_settings(&raw.dome, 0.0)?;
-    let sky = model
-        .sky(sky::sun_from_degrees(theta, phi))
-        .map_err(|e| usage(&e))?;
+    let sun = sky::sun_from_degrees(theta, phi);
+    model.kind.domain().check_sun(sun).map_err(|e| usage(&e))?;
     let terrain = terrain_request(&raw, &settings, phi)?;
     let preview = raw.preview.map(|path| PreviewRequest {
         path,
@@ -461,8 +490,10 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
                 n * b::TERRAIN_BYTES_PER_SAMPLE,
             );
         }
+        model.add_tables(&mut est, 1, "");
     }
     check_memory(&est, memory_limit(&raw.dome.max_memory)?)?;
+    let sky = model.build()?.sky(sun).map_err(|e| usage(&e))?;
     let max_error = raw
         .dome
         .max_error

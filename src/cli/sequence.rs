@@ -92,7 +92,9 @@ pub(super) fn validate_timelapse(
             }
             None
         }
-        Some(path) => Some(validate_animate(&t, path, &sequence, &model, &settings)?),
+        Some(path) => Some(validate_animate(
+            &t, path, &sequence, model.kind, &settings,
+        )?),
     };
     let workers = if t.jobs == 0 { parallelism } else { t.jobs } as u64;
     let mut est = domegen::pipeline::budget::Estimate::default();
@@ -126,9 +128,16 @@ pub(super) fn validate_timelapse(
                     .saturating_add(v * b::DOME_BYTES_PER_VERTEX),
             );
         }
+        // A sky per worker in flight, and the animated file's first keyframe keeps its own.
+        let skies_are = match animate {
+            Some(_) => format!("({workers} workers + 1 kept keyframe) x "),
+            None => format!("{workers} workers x "),
+        };
+        model.add_tables(&mut est, workers + animate.is_some() as u64, &skies_are);
     }
     check_memory(&est, memory_limit(&t.dome.max_memory)?)?;
     let animate = animate.map(|(a, _)| a);
+    let model = model.build()?;
     let write_frames = animate.is_none() || typed(m, "out_dir");
     if animate.is_some() && !write_frames && t.resume {
         return Err("--resume keeps frames in --out-dir, and --animate alone writes no frames: add --out-dir DIR to write (and resume) the frame folder too".into());
@@ -178,7 +187,7 @@ fn validate_animate(
     t: &TimelapseFlags,
     path: &std::path::Path,
     sequence: &timelapse::Sequence,
-    model: &Model,
+    kind: ModelKind,
     settings: &DomeSettings,
 ) -> Result<(timelapse::animate::AnimateOptions, usize), String> {
     use domegen::export::glb::animated::MorphEncoding;
@@ -194,7 +203,7 @@ fn validate_animate(
     check_extension("--animate", path, &["glb"])?;
     timelapse::animate::check_rate(t.animate_rate).map_err(|e| usage(&e))?;
     domegen::export::stage::check_output_path(path).map_err(|e| format!("--animate {e}"))?;
-    let keyframes = timelapse::animate::keyframe_frames(sequence, model, t.night)
+    let keyframes = timelapse::animate::keyframe_frames(sequence, kind, t.night)
         .map_err(|e| match e {
             Error::Parameter(p) => usage(&p),
             other => other.to_string(),

@@ -16,6 +16,17 @@
 //! | procedural terrain: heights, mesh, colours, GLB share | 400 per sample |
 //! | time-lapse: the mesh once (64 per vertex) plus, per worker, one frame's colours, GLB and read-back (260 per vertex) and texture | |
 //! | animated file (`--animate`): the base dome as a single dome (320 per vertex) plus, per keyframe, its colours (12) and its morph target (12 float, 8 snorm16) once, in the encoded file or, after it is written and dropped, in the read-back | 28 (float) or 24 (snorm16) per vertex per keyframe |
+//! | physical model: transmittance table (column densities and 48 bins' transmittance) | 256 per texel |
+//! | physical model: multiple-scattering table (48 bins) | 224 per texel |
+//! | physical model: sky-view table, per sun held at once (its f64 texels, then f32) | 128 per texel |
+//!
+//! The physical tables hold every texel's 48 bin slots whatever `bins` is. Their figures
+//! are measured on the same machine as the animated file's below, as the maximum
+//! resident set of `domegen --model physical --quality draft --knobs bins=48,… --segments
+//! 8 o.glb` less the draft run's (7912 KiB): `transmittance=8192x128,transmittance-steps=1`
+//! 227 748 KiB, 214.7 bytes per texel; `multiple=512x256,multiple-directions=4,
+//! multiple-steps=1` 32 116 KiB, 189.1; `sky-view=1024x1024x1024,sky-view-steps=1`
+//! 227 452 KiB, 107.2.
 //!
 //! The animated file's figures are measured on a 2-core AMD EPYC (KVM, 23 GiB) with
 //! `/usr/bin/time -v domegen timelapse --lat 0 --lon 0 --date 2020-03-20 --utc-offset Z
@@ -23,6 +34,8 @@
 //! a.glb`: 225 keyframes × 262 145 vertices, maximum resident set 1 439 884 KiB, 25.0
 //! bytes per vertex per keyframe with everything else included (1 209 528 KiB, 21.0,
 //! with `--animate-encoding snorm16`; 366 952 and 309 776 KiB at 512 × 128).
+
+use crate::sky::physical::Knobs;
 
 /// Bytes per dome vertex of a single dome.
 pub const DOME_BYTES_PER_VERTEX: u64 = 320;
@@ -34,6 +47,12 @@ pub const FRAME_BYTES_PER_VERTEX: u64 = 260;
 pub const KEYFRAME_FLOAT_BYTES_PER_VERTEX: u64 = 28;
 /// Bytes per dome vertex per keyframe of an animated file with snorm16 displacements.
 pub const KEYFRAME_SNORM16_BYTES_PER_VERTEX: u64 = 24;
+/// Bytes per texel of the physical model's transmittance table.
+pub const TRANSMITTANCE_BYTES_PER_TEXEL: u64 = 256;
+/// Bytes per texel of the physical model's multiple-scattering table.
+pub const MULTIPLE_BYTES_PER_TEXEL: u64 = 224;
+/// Bytes per texel of the physical model's sky-view table (one per sun held at once).
+pub const SKY_VIEW_BYTES_PER_TEXEL: u64 = 128;
 /// Bytes per texel of a texture.
 pub const TEXTURE_BYTES_PER_TEXEL: u64 = 16;
 /// Bytes per pixel of an environment map.
@@ -42,7 +61,8 @@ pub const ENVIRONMENT_BYTES_PER_PIXEL: u64 = 64;
 pub const PREVIEW_BYTES_PER_PIXEL: u64 = 16;
 /// Bytes per sample of a procedural terrain.
 pub const TERRAIN_BYTES_PER_SAMPLE: u64 = 400;
-/// Fixed overhead: the program, the sky model's tables, thread stacks.
+/// Fixed overhead: the program, thread stacks (the physical model's tables are counted
+/// apart, [`Estimate::add_physical_tables`]).
 pub const BASE_BYTES: u64 = 64 << 20;
 
 /// A peak-memory estimate with its parts, for the message.
@@ -58,6 +78,27 @@ impl Estimate {
         if bytes > 0 {
             self.parts.push((what.into(), bytes));
         }
+    }
+
+    /// Adds the physical model's tables for `knobs` as the model builds them: the
+    /// transmittance and multiple-scattering tables once, and `skies` sky-view tables
+    /// (one per sun held at once), described as `skies_are` (e.g. `2 workers x `).
+    pub fn add_physical_tables(&mut self, knobs: Knobs, skies: u64, skies_are: &str) {
+        let [t, m, s] = knobs.table_sizes();
+        self.add(
+            format!("transmittance table {}", t.shape),
+            t.texels.saturating_mul(TRANSMITTANCE_BYTES_PER_TEXEL),
+        );
+        self.add(
+            format!("multiple-scattering table {}", m.shape),
+            m.texels.saturating_mul(MULTIPLE_BYTES_PER_TEXEL),
+        );
+        self.add(
+            format!("{skies_are}sky-view table {}", s.shape),
+            s.texels
+                .saturating_mul(SKY_VIEW_BYTES_PER_TEXEL)
+                .saturating_mul(skies),
+        );
     }
 
     /// The total, bytes (with [`BASE_BYTES`]).

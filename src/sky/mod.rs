@@ -157,9 +157,20 @@ pub struct Model {
 }
 
 impl Model {
-    /// Checks `conditions` against the model's domain.
+    /// Checks `conditions` as [`Model::new`] does, without building anything (the
+    /// physical model's tables): a pre-flight before the work.
+    pub fn check(kind: ModelKind, conditions: &Conditions) -> Result<(), ParameterError> {
+        kind.domain().check_conditions(conditions)?;
+        if kind == ModelKind::Physical {
+            physical::SCATTERING_ORDERS.check(conditions.scattering_orders as f64)?;
+        }
+        Ok(())
+    }
+
+    /// Checks `conditions` against the model's domain ([`Model::check`]) and builds what
+    /// every sun shares (the physical model's tables).
     pub fn new(kind: ModelKind, conditions: Conditions) -> Result<Self, ParameterError> {
-        kind.domain().check_conditions(&conditions)?;
+        Self::check(kind, &conditions)?;
         let atmosphere = match kind {
             ModelKind::Physical => Some(Arc::new(physical::PhysicalAtmosphere::new(
                 &physical::PhysicalSettings::from_conditions(&conditions),

@@ -354,6 +354,45 @@ fn item_6_memory_is_estimated_before_any_work() {
     assert!(help.contains("16,777,216"), "the vertex cap is in --help");
 }
 
+/// The physical model's tables are in the memory estimate: a 512 × 512 transmittance
+/// table over a 100 MiB limit is refused before any work, naming the table and the flag;
+/// under a larger limit the same run is written.
+#[test]
+fn physical_tables_are_in_the_memory_estimate() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let args = |limit| {
+        [
+            "--model",
+            "physical",
+            "--segments",
+            "8",
+            "--knobs",
+            "transmittance=512x512,transmittance-steps=1",
+            "--max-memory",
+            limit,
+            "x.glb",
+        ]
+    };
+    let e = refused(
+        &args("100M"),
+        d,
+        &[
+            "estimated",
+            "transmittance table 512x512",
+            "--max-memory 100M",
+        ],
+    );
+    assert!(
+        e.contains("multiple-scattering table") && e.contains("sky-view table"),
+        "every table is a part: {e}"
+    );
+    assert!(!d.join("x.glb").exists(), "nothing written: {e}");
+    let o = domegen(&args("1G"), d);
+    assert!(o.status.success(), "{}", err(&o));
+    assert!(d.join("x.glb").is_file());
+}
+
 /// Runs domegen, failing (and killing it) if it has not exited within a minute: the
 /// refusals below take milliseconds, and a regression must not hang the suite.
 fn within_a_minute(args: &[&str], dir: &Path) -> Output {

@@ -673,3 +673,42 @@ fn physical_sequence_runs_through_twilight_and_night() {
     }
     assert_eq!(night_domes, counts[1]);
 }
+
+/// A time-lapse's memory estimate counts the physical model's tables: the shared ones
+/// once and a sky-view table per worker (each worker builds one per frame). Over the
+/// limit the run is refused before any work, naming them and `--max-memory`.
+#[test]
+fn physical_tables_count_in_the_sequence_memory_estimate() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let mut args: Vec<&str> = GOLDEN.to_vec();
+    args.extend_from_slice(&[
+        "-07:00",
+        "--model",
+        "physical",
+        "--segments",
+        "8",
+        "--step",
+        "2h",
+        "--jobs",
+        "2",
+        "--knobs",
+        "transmittance=512x512,transmittance-steps=1,sky-view=2x8192x8192,sky-view-steps=1",
+        "--out-dir",
+        "f",
+        "--max-memory",
+        "100M",
+    ]);
+    let out = domegen(&args, d);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    for needle in [
+        "--max-memory 100M",
+        "transmittance table 512x512",
+        "multiple-scattering table",
+        "2 workers x sky-view table 2x8192x8192",
+    ] {
+        assert!(err.contains(needle), "stderr lacks {needle:?}: {err}");
+    }
+    assert!(!d.join("f").exists(), "nothing written");
+}

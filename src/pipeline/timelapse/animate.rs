@@ -32,7 +32,7 @@ use crate::export::glb::animated::{self, AnimatedContent, MorphEncoding, SunKeyf
 use crate::export::glb::{self, sun::rotation_toward, SunLightContent};
 use crate::export::stage::{self, Transaction};
 use crate::pipeline::dome::{self as generate, DomeSettings, SunLightNode};
-use crate::sky::{Model, SkyModel};
+use crate::sky::{Model, ModelKind, SkyModel};
 use crate::solar;
 use rayon::prelude::*;
 use std::path::PathBuf;
@@ -98,18 +98,18 @@ pub fn check_rate(rate_s_per_hour: f64) -> Result<(), ParameterError> {
 }
 
 /// The frames an animation of `sequence` holds, checked against the bound: the frames
-/// the model can make (every frame with `night`). Refused when none is left or more
-/// than [`MAX_KEYFRAMES`] are, naming the `--step` that would fit.
+/// the model `kind` can make (every frame with `night`). Refused when none is left or
+/// more than [`MAX_KEYFRAMES`] are, naming the `--step` that would fit.
 pub fn keyframe_frames(
     sequence: &Sequence,
-    model: &Model,
+    kind: ModelKind,
     night: bool,
 ) -> Result<Vec<usize>, Error> {
-    let max = model.kind().domain().sun_zenith.max.to_degrees();
+    let max = kind.domain().sun_zenith.max.to_degrees();
     let frames: Vec<usize> = sequence
         .frames()
         .iter()
-        .filter(|f| night || in_domain(model, &sequence.sun_at(f)))
+        .filter(|f| night || in_domain(kind, &sequence.sun_at(f)))
         .map(|f| f.index)
         .collect();
     if frames.is_empty() {
@@ -119,7 +119,7 @@ pub fn keyframe_frames(
             "at least one frame with the sun within the model's range",
             format!(
                 "the sun is beyond the {} model's range (zenith above {max:.0}°) in every frame: there is no sky to animate; --night fills such frames with night-sky domes",
-                model.kind().name()
+                kind.name()
             ),
         )
         .into());
@@ -207,7 +207,7 @@ pub fn write_animation(
         .into());
     }
     let target = stage::plan(&[options.path.as_path()])?.remove(0);
-    let frames = keyframe_frames(sequence, model, options.night)?;
+    let frames = keyframe_frames(sequence, model.kind(), options.night)?;
     let mesh = &*super::mesh_on(settings, chosen);
     let pool = super::pool(options.threads)?;
     let suns: Vec<solar::SolarPosition> = frames

@@ -37,7 +37,7 @@ use crate::export::lock::{FolderLock, Mode};
 use crate::export::stage::{self, Transaction};
 use crate::geometry::dome::DomeMesh;
 use crate::pipeline::dome::{self as generate, DomeSettings};
-use crate::sky::{sun_from_degrees, Model, SkyModel};
+use crate::sky::{sun_from_degrees, Model, ModelKind, SkyModel};
 use crate::solar::{self, Observer, UtcDateTime};
 use crate::sun::SkySun;
 use rayon::prelude::*;
@@ -178,7 +178,7 @@ pub fn frame_sky(
     model: &Model,
     sun: &solar::SolarPosition,
 ) -> Result<Option<Box<dyn SkyModel>>, ParameterError> {
-    if !in_domain(model, sun) {
+    if !in_domain(model.kind(), sun) {
         return Ok(None);
     }
     model
@@ -187,9 +187,9 @@ pub fn frame_sky(
 }
 
 /// Whether the model can make the sky of this sun ([`frame_sky`] gives Some).
-pub fn in_domain(model: &Model, sun: &solar::SolarPosition) -> bool {
+pub fn in_domain(kind: ModelKind, sun: &solar::SolarPosition) -> bool {
     let zenith = sun_from_degrees(sun.zenith_deg.max(0.0), sun.azimuth_deg);
-    zenith.zenith <= model.kind().domain().sun_zenith.max
+    zenith.zenith <= kind.domain().sun_zenith.max
 }
 
 /// Renders (this shard of) a sequence into `options.out_dir` and writes the manifest.
