@@ -37,7 +37,8 @@ CIEDE2000 1 (a just-visible difference); the default 64 segments has mean 0.17, 
 
 Exit codes: 0 written, 2 bad input (nothing written), 1 failure while writing.";
 
-/// Bakes a Preetham 1999 daylight sky into a hemisphere sky-dome glTF binary (.glb).
+/// Bakes a sky (Preetham 1999, Hosek–Wilkie 2012 or a physical atmosphere) into a
+/// hemisphere sky-dome glTF binary (.glb).
 ///
 /// `domegen [OPTIONS] [OUT.glb]` writes one dome; `domegen timelapse ...` writes a
 /// sequence of domes over a day for a place.
@@ -299,6 +300,8 @@ pub struct DomeFlags {
 }
 
 /// Subcommands.
+// Parsed once per run; boxing the time-lapse flags would buy nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, clap::Subcommand)]
 pub enum Command {
     /// One dome per time step over a day at a place, plus manifest.json.

@@ -599,10 +599,14 @@ fn man_page(command: Option<&str>) -> Result<String, String> {
     let mut cmd = RawArgs::command();
     cmd.build();
     let page = match command {
+        // The one subcommand with a page; clap's value parser admits no other.
         Some(name) => cmd
             .find_subcommand(name)
             .cloned()
-            .map(|c| c.name(format!("domegen-{name}")))
+            .map(|c| {
+                c.name("domegen-timelapse")
+                    .version(env!("CARGO_PKG_VERSION"))
+            })
             .ok_or_else(|| format!("domegen has no subcommand {name:?}"))?,
         None => cmd,
     };

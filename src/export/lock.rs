@@ -25,7 +25,7 @@
 //! left untouched. Each lock file is removed by its last holder.
 //!
 //! **Recovery and sweep**: when a run finds no other run in the folder, it first rolls
-//! back any commit a killed run left half-done (its journal, `.domegen-*.journal`,
+//! back any commit a killed run left half-done (its journal, `.domegen-*.jnl`,
 //! lists each target and its backup: backups are put back, new files removed), then
 //! removes every other `.domegen-*.part` and `.domegen-*.bak` regular file: temporary
 //! files of killed runs, and backups of commits that had completed. Nothing else is
@@ -49,7 +49,7 @@ pub const SEQUENCE_LOCK_NAME: &str = ".domegen-sequence.lock";
 /// Held exclusively across a commit.
 pub const COMMIT_LOCK_NAME: &str = ".domegen-commit.lock";
 /// Suffix of a commit's journal.
-pub const JOURNAL_SUFFIX: &str = ".journal";
+pub const JOURNAL_SUFFIX: &str = ".jnl";
 /// The largest lock file domegen writes, bytes.
 const LOCK_MAX_BYTES: u64 = 4096;
 

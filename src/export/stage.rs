@@ -677,8 +677,8 @@ pub const PATH_MAX: usize = 32_767;
 pub const TEMP_RANDOM_LEN: usize = 6;
 
 /// Length of the longest name domegen creates beside an output: its temporary file
-/// `.domegen-XXXXXX.part` (the backups `.domegen-XXXXXX.bak` and the folder lock
-/// `.domegen.lock` are shorter).
+/// `.domegen-XXXXXX.part` (the backups `.domegen-XXXXXX.bak`, the commit journal
+/// `.domegen-XXXXXX.jnl` and the lock files a single dome takes are no longer).
 pub const STAGED_NAME_LEN: usize = TEMP_PREFIX.len() + TEMP_RANDOM_LEN + TEMP_SUFFIX.len();
 
 /// Refuses a path the system would refuse (`ENAMETOOLONG`), so that a long path fails
@@ -738,16 +738,30 @@ mod length_tests {
         let dir = tempfile::tempdir().unwrap();
         let target = check_output_path(&dir.path().join("x.glb")).unwrap();
         let staged = StagedFile::write(&target, b"x", false).unwrap();
-        let name = staged.temp.path().file_name().unwrap().to_str().unwrap();
+        let name = staged.temp.file_name().unwrap().to_str().unwrap();
         assert!(
             name.starts_with(TEMP_PREFIX) && name.ends_with(TEMP_SUFFIX),
             "{name}"
         );
         assert_eq!(name.len(), STAGED_NAME_LEN, "{name}");
         assert_eq!(STAGED_NAME_LEN, ".domegen-XXXXXX.part".len());
-        let backup = backup_of(staged.temp.path()).unwrap();
+        let backup = backup_of(&Target {
+            given: staged.temp.to_path_buf(),
+            resolved: staged.temp.to_path_buf(),
+        })
+        .unwrap();
         assert!(backup.file_name().unwrap().len() <= STAGED_NAME_LEN);
-        assert!(crate::export::lock::LOCK_NAME.len() <= STAGED_NAME_LEN);
+        // The journal and the lock files a single dome creates beside its outputs.
+        let journal =
+            TEMP_PREFIX.len() + TEMP_RANDOM_LEN + crate::export::lock::JOURNAL_SUFFIX.len();
+        assert!(journal <= STAGED_NAME_LEN);
+        for lock in [
+            crate::export::lock::LOCK_NAME,
+            crate::export::lock::DOME_LOCK_NAME,
+            crate::export::lock::COMMIT_LOCK_NAME,
+        ] {
+            assert!(lock.len() <= STAGED_NAME_LEN, "{lock}");
+        }
     }
 
     /// A path of `PATH_MAX - 1` bytes is accepted, one of `PATH_MAX` refused.

@@ -317,3 +317,61 @@ fn help_documents_ranges_defaults_and_the_domain() {
         assert!(help.contains(needle), "--help lacks {needle}");
     }
 }
+
+/// `domegen completions SHELL` prints a script the shell itself accepts, and
+/// `domegen man` a roff page naming every flag.
+#[test]
+fn completions_and_manual_pages() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for shell in ["bash", "zsh", "fish", "powershell", "elvish"] {
+        let o = crate::common::domegen(&["completions", shell], d);
+        assert!(
+            o.status.success(),
+            "{shell}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            text.contains("--segments") && text.contains("timelapse"),
+            "{shell}"
+        );
+    }
+    // bash itself loads the script and registers the completion.
+    let script = d.join("domegen.bash");
+    let o = crate::common::domegen(&["completions", "bash"], d);
+    std::fs::write(&script, &o.stdout).unwrap();
+    let bash = std::process::Command::new("bash")
+        .arg("-c")
+        .arg(format!(
+            "source {} && complete -p domegen",
+            script.display()
+        ))
+        .output()
+        .unwrap();
+    assert!(
+        String::from_utf8_lossy(&bash.stdout).contains("-F _domegen domegen"),
+        "{}",
+        String::from_utf8_lossy(&bash.stderr)
+    );
+    for (args, title, flag) in [
+        (&["man"][..], ".TH domegen 1", "\\-\\-segments"),
+        (
+            &["man", "timelapse"][..],
+            ".TH domegen-timelapse 1",
+            "\\-\\-lat",
+        ),
+    ] {
+        let o = crate::common::domegen(args, d);
+        assert!(o.status.success(), "{args:?}");
+        let page = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            page.contains(title),
+            "{args:?}: {}",
+            &page[..page.len().min(300)]
+        );
+        assert!(page.contains(".SH NAME") && page.contains(flag), "{args:?}");
+    }
+    let o = crate::common::domegen(&["completions", "tcsh"], d);
+    assert_eq!(o.status.code(), Some(2));
+}

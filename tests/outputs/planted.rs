@@ -624,7 +624,7 @@ fn a_killed_commit_is_rolled_back_by_the_next_run() {
     std::fs::write(d.join("p.png"), b"new as well").unwrap();
     std::fs::write(d.join(".domegen-a1b2c3.bak"), b"the old sky.glb").unwrap();
     std::fs::write(
-        d.join(".domegen-d4e5f6.journal"),
+        d.join(".domegen-d4e5f6.jnl"),
         br#"[{"target":"sky.glb","backup":".domegen-a1b2c3.bak"},{"target":"p.png","backup":null}]"#,
     )
     .unwrap();
