@@ -131,3 +131,62 @@ pub fn shown_by_ray(
     }
     best
 }
+
+/// Runs the `domegen` binary with a deadline: a run still going after `limit` is killed
+/// and fails the test (a refusal takes milliseconds; a regression must not hang the
+/// suite).
+pub fn run_within(
+    args: &[&str],
+    dir: &std::path::Path,
+    limit: std::time::Duration,
+) -> std::process::Output {
+    let mut child = spawn_domegen(args, dir);
+    let t0 = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if t0.elapsed() > limit {
+            child.kill().ok();
+            child.wait().ok();
+            panic!("domegen {args:?} still ran after {limit:?}");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.wait_with_output().unwrap()
+}
+
+/// Starts the `domegen` binary in `dir` with its output piped.
+pub fn spawn_domegen(args: &[&str], dir: &std::path::Path) -> std::process::Child {
+    std::process::Command::new(env!("CARGO_BIN_EXE_domegen"))
+        .args(args)
+        .current_dir(dir)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// Whether the tests run as root (device nodes, tmpfs mounts).
+pub fn is_root() -> bool {
+    std::process::Command::new("id")
+        .arg("-u")
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
+        .unwrap_or(false)
+}
+
+/// A sequence folder's `manifest.json`, parsed.
+pub fn manifest(dir: &std::path::Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap()
+}
+
+/// The names in `dir` that start with `frame-`, sorted.
+pub fn frame_files(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with("frame-"))
+        .collect();
+    v.sort();
+    v
+}

@@ -3,7 +3,7 @@
 //! (as root), symlinks, concurrent processes and SIGKILL, and a randomised sweep over
 //! argument vectors.
 
-use crate::common::domegen;
+use crate::common::{domegen, frame_files, is_root, manifest, run_within};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -61,14 +61,6 @@ fn temp_files(dir: &Path) -> Vec<PathBuf> {
         })
         .map(|e| e.path())
         .collect()
-}
-
-fn is_root() -> bool {
-    Command::new("id")
-        .arg("-u")
-        .output()
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
-        .unwrap_or(false)
 }
 
 #[cfg(unix)]
@@ -393,29 +385,6 @@ fn physical_tables_are_in_the_memory_estimate() {
     assert!(d.join("x.glb").is_file());
 }
 
-/// Runs domegen, failing (and killing it) if it has not exited within a minute: the
-/// refusals below take milliseconds, and a regression must not hang the suite.
-fn within_a_minute(args: &[&str], dir: &Path) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_domegen"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let t0 = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if t0.elapsed() > Duration::from_secs(60) {
-            child.kill().unwrap();
-            child.wait().unwrap();
-            panic!("{args:?} still running after a minute: not refused before the work");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    child.wait_with_output().unwrap()
-}
-
 /// `--knobs` whose tables would take too long (or too much memory) to build are refused
 /// before any work: exit 2, naming `--knobs`, the value, the allowed range and the
 /// reason, for one dome and for a time-lapse; nothing is written.
@@ -456,7 +425,7 @@ fn knobs_beyond_the_table_bounds_are_refused() {
         ];
         let sequence = tl(&["--model", "physical", "--knobs", knobs, "--out-dir", "f"]);
         for args in [&single[..], &sequence[..]] {
-            let o = within_a_minute(args, d);
+            let o = run_within(args, d, Duration::from_secs(60));
             let e = err(&o);
             assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
             for needle in ["--knobs", value, bound, "2-core"] {
@@ -559,21 +528,6 @@ fn item_9_a_second_run_into_a_busy_folder_is_refused_with_the_holders_pid() {
     );
     assert_eq!(o.status.code(), Some(2), "{}", err(&o));
     assert!(err(&o).contains(&pid), "names PID {pid}: {}", err(&o));
-}
-
-fn manifest(dir: &Path) -> serde_json::Value {
-    serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap()
-}
-
-fn frame_files(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with("frame-"))
-        .collect();
-    v.sort();
-    v
 }
 
 #[test]

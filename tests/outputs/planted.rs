@@ -3,7 +3,7 @@
 //! overwrites; shards sharing a folder; signals; a folder swapped mid-run. In every
 //! case the run is refused or completes, and no file of the user's is lost or changed.
 
-use crate::common::domegen;
+use crate::common::{domegen, frame_files, is_root, manifest, run_within, spawn_domegen};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -35,28 +35,6 @@ fn tl<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
     }
     v.extend(extra);
     v
-}
-
-/// Runs domegen with a deadline: a run that hangs is killed and fails the test.
-fn run_within(args: &[&str], dir: &Path, limit: Duration) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_domegen"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let t0 = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if t0.elapsed() > limit {
-            child.kill().ok();
-            child.wait().ok();
-            panic!("domegen {args:?} still ran after {limit:?}");
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    child.wait_with_output().unwrap()
 }
 
 fn refused(args: &[&str], dir: &Path, needles: &[&str]) -> String {
@@ -104,31 +82,8 @@ fn domegen_files(dir: &Path) -> Vec<String> {
         .collect()
 }
 
-fn is_root() -> bool {
-    Command::new("id")
-        .arg("-u")
-        .output()
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
-        .unwrap_or(false)
-}
-
 fn mkfifo(p: &Path) {
     assert!(Command::new("mkfifo").arg(p).status().unwrap().success());
-}
-
-fn manifest(dir: &Path) -> serde_json::Value {
-    serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap()
-}
-
-fn frame_names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with("frame-"))
-        .collect();
-    v.sort();
-    v
 }
 
 #[cfg(unix)]
@@ -333,7 +288,7 @@ fn overwrite_removes_only_the_old_sequences_own_frames() {
     listed.extend(["frame-0047.glb".into(), "frame-0099.glb".into()]);
     listed.sort();
     assert_eq!(
-        frame_names(&seq),
+        frame_files(&seq),
         listed,
         "only the new sequence and the user's files"
     );
@@ -475,15 +430,7 @@ fn shards_of_one_sequence_share_a_folder_at_the_same_time() {
     let d = dir.path();
     std::fs::create_dir(d.join("seq")).unwrap();
     let extra = ["--step", "2m", "--texture", "256x64", "--jobs", "1"];
-    let spawn = |args: Vec<&str>| {
-        Command::new(env!("CARGO_BIN_EXE_domegen"))
-            .args(&args)
-            .current_dir(d)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap()
-    };
+    let spawn = |args: Vec<&str>| spawn_domegen(&args, d);
     let shard = |k: &'static str| {
         let mut a = tl("seq", &extra);
         a.extend(["--shard", k]);
@@ -545,7 +492,7 @@ fn shards_of_one_sequence_share_a_folder_at_the_same_time() {
         .iter()
         .filter(|f| f["file"].is_string())
         .count();
-    assert_eq!(files, frame_names(&d.join("seq")).len());
+    assert_eq!(files, frame_files(&d.join("seq")).len());
     assert!(files > 300);
     assert!(
         domegen_files(&d.join("seq")).is_empty(),
@@ -651,15 +598,9 @@ fn sigint_and_sigterm_remove_the_runs_temporary_files_and_locks() {
             "seq",
             &["--step", "5m", "--texture", "2048x512", "--jobs", "1"],
         );
-        let child = Command::new(env!("CARGO_BIN_EXE_domegen"))
-            .args(&args)
-            .current_dir(d)
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
+        let child = spawn_domegen(&args, d);
         let t0 = Instant::now();
-        while frame_names(&d.join("seq")).len() < 3 && t0.elapsed() < Duration::from_secs(60) {
+        while frame_files(&d.join("seq")).len() < 3 && t0.elapsed() < Duration::from_secs(60) {
             std::thread::sleep(Duration::from_millis(1));
         }
         let kill = Command::new("kill")
@@ -676,7 +617,7 @@ fn sigint_and_sigterm_remove_the_runs_temporary_files_and_locks() {
             domegen_files(&d.join("seq"))
         );
         // What it committed is complete: a resumed run keeps it.
-        let kept = frame_names(&d.join("seq")).len();
+        let kept = frame_files(&d.join("seq")).len();
         let mut resume = args.clone();
         resume.push("--resume");
         let o = domegen(&resume, d);
@@ -700,15 +641,9 @@ fn a_folder_swapped_for_a_link_mid_run_is_still_the_one_written() {
         "seq",
         &["--step", "1m", "--texture", "1024x256", "--jobs", "1"],
     );
-    let child = Command::new(env!("CARGO_BIN_EXE_domegen"))
-        .args(&args)
-        .current_dir(d)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = spawn_domegen(&args, d);
     let t0 = Instant::now();
-    while frame_names(&d.join("seq")).is_empty() && t0.elapsed() < Duration::from_secs(60) {
+    while frame_files(&d.join("seq")).is_empty() && t0.elapsed() < Duration::from_secs(60) {
         std::thread::sleep(Duration::from_millis(1));
     }
     std::fs::rename(d.join("seq"), d.join("moved")).unwrap();
@@ -729,7 +664,7 @@ fn a_folder_swapped_for_a_link_mid_run_is_still_the_one_written() {
         .iter()
         .filter(|f| f["file"].is_string())
         .count();
-    assert_eq!(files, frame_names(&d.join("moved")).len());
+    assert_eq!(files, frame_files(&d.join("moved")).len());
 }
 
 /// xorshift64*: the sweep's fixed-seed generator.
