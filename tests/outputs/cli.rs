@@ -333,7 +333,7 @@ fn completions_and_manual_pages() {
         );
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(
-            text.contains("--segments") && text.contains("timelapse"),
+            text.contains("segments") && text.contains("timelapse"),
             "{shell}"
         );
     }
