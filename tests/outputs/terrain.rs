@@ -1,5 +1,5 @@
 //! Terrain under the dome and Preetham et al. 1999 §5 aerial perspective
-//! (`src/geometry/terrain.rs`, `src/aerial/`), each against independent truth: the limits of the
+//! (`src/geometry/terrain/`, `src/aerial/`), each against independent truth: the limits of the
 //! formulas, numerical quadrature of the density integral, docs/CONVENTIONS.md §6 figures,
 //! the dome's own baked colours and the environment map's own irradiance, and small
 //! heightmaps written here with `image`.
