@@ -245,7 +245,7 @@ pub enum Error {
     Encode(String),
     /// A terrain input or heightmap that cannot be used.
     #[error(transparent)]
-    Terrain(#[from] crate::geometry::terrain::TerrainError),
+    Terrain(#[from] TerrainError),
     /// The worker threads could not be started.
     #[error("cannot start worker threads: {0}")]
     ThreadPool(String),

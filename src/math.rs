@@ -3,9 +3,6 @@
 //! 1–2 ulp of f64 on its stated range (tested below); none calls libm, so loops over
 //! them compile to SIMD instructions.
 
-/// Directions evaluated together by the block loops of the f32 kernels.
-pub const LANES: usize = 32;
-
 const LOG2E: f32 = std::f32::consts::LOG2_E;
 /// Round-to-nearest by adding and subtracting 1.5·2²³ (vectorises; no libm call).
 const ROUND_MAGIC: f32 = 12_582_912.0;

@@ -4,7 +4,7 @@
 //! stays portable (no `-C target-cpu`): the baseline path is what that build targets
 //! (SSE2 on x86-64, NEON on aarch64, plain scalar code elsewhere), and the wider paths
 //! are separate functions compiled with `#[target_feature]` and only called after
-//! `is_x86_feature_detected!` said the CPU has them. Blocks are [`crate::math::LANES`]
+//! `is_x86_feature_detected!` said the CPU has them. Blocks are [`LANES`]
 //! = 32 directions, so even the 16-lane AVX-512 path has two independent dependency
 //! chains per stage.
 //!
@@ -14,6 +14,9 @@
 //! `tests/models/simd_paths.rs` check on each path the machine has.
 
 use std::sync::OnceLock;
+
+/// Directions evaluated together by the block loops of the f32 kernels.
+pub const LANES: usize = 32;
 
 /// One compiled instruction-set variant of the f32 kernels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -291,12 +294,12 @@ pub fn madd<const LEVEL: u8>(a: f32, b: f32, c: f32) -> f32 {
 /// On the AVX-512 level it uses two-source permutes (LLVM would otherwise emit
 /// scattered stores there).
 #[inline(always)]
-pub fn interleave3<const LEVEL: u8>(planar: &[[f32; crate::math::LANES]; 3], out: &mut [[f32; 3]]) {
-    const N: usize = 3 * crate::math::LANES;
-    let out: &mut [[f32; 3]; crate::math::LANES] = out.try_into().expect("a block of LANES");
+pub fn interleave3<const LEVEL: u8>(planar: &[[f32; LANES]; 3], out: &mut [[f32; 3]]) {
+    const N: usize = 3 * LANES;
+    let out: &mut [[f32; 3]; LANES] = out.try_into().expect("a block of LANES");
     let flat: &mut [f32; N] = out.as_flattened_mut().try_into().expect("3·LANES floats");
     #[cfg(target_arch = "x86_64")]
-    if LEVEL == AVX512 && crate::math::LANES.is_multiple_of(16) {
+    if LEVEL == AVX512 && LANES.is_multiple_of(16) {
         // SAFETY: LEVEL AVX512 is only instantiated inside functions compiled with
         // `avx512f`, called after run-time detection; loads and stores are unaligned
         // on arrays of exactly 16 floats.
@@ -304,7 +307,7 @@ pub fn interleave3<const LEVEL: u8>(planar: &[[f32; crate::math::LANES]; 3], out
         return;
     }
     #[cfg(target_arch = "x86_64")]
-    if LEVEL == AVX2 && crate::math::LANES.is_multiple_of(8) {
+    if LEVEL == AVX2 && LANES.is_multiple_of(8) {
         // SAFETY: LEVEL AVX2 is only instantiated inside functions compiled with `avx2`,
         // called after run-time detection.
         unsafe { interleave3_avx2(planar, flat) };
@@ -321,20 +324,17 @@ pub fn interleave3<const LEVEL: u8>(planar: &[[f32; crate::math::LANES]; 3], out
 /// `[R; LANES], [G; LANES], [B; LANES]`, by register shuffles on the AVX2 and AVX-512
 /// levels.
 #[inline(always)]
-pub fn deinterleave3<const LEVEL: u8>(
-    block: &[[f32; 3]; crate::math::LANES],
-) -> [[f32; crate::math::LANES]; 3] {
-    let flat: &[f32; 3 * crate::math::LANES] =
-        block.as_flattened().try_into().expect("3·LANES floats");
-    let mut planar = [[0.0f32; crate::math::LANES]; 3];
+pub fn deinterleave3<const LEVEL: u8>(block: &[[f32; 3]; LANES]) -> [[f32; LANES]; 3] {
+    let flat: &[f32; 3 * LANES] = block.as_flattened().try_into().expect("3·LANES floats");
+    let mut planar = [[0.0f32; LANES]; 3];
     #[cfg(target_arch = "x86_64")]
-    if LEVEL >= AVX2 && crate::math::LANES.is_multiple_of(8) {
+    if LEVEL >= AVX2 && LANES.is_multiple_of(8) {
         // SAFETY: levels above the baseline are only instantiated inside functions
         // compiled with `avx2`, called after run-time detection.
         unsafe { deinterleave3_avx2(flat, &mut planar) };
         return planar;
     }
-    for l in 0..crate::math::LANES {
+    for l in 0..LANES {
         for c in 0..3 {
             planar[c][l] = block[l][c];
         }
@@ -366,10 +366,10 @@ const PERM_INV: [[i32; 8]; 3] = [
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline]
-unsafe fn interleave3_avx2(planar: &[[f32; crate::math::LANES]; 3], flat: &mut [f32]) {
+unsafe fn interleave3_avx2(planar: &[[f32; LANES]; 3], flat: &mut [f32]) {
     use std::arch::x86_64::*;
     let idx = PERM.map(|p| _mm256_loadu_si256(p.as_ptr().cast()));
-    for g in 0..crate::math::LANES / 8 {
+    for g in 0..LANES / 8 {
         let r = _mm256_permutevar8x32_ps(_mm256_loadu_ps(planar[0].as_ptr().add(8 * g)), idx[0]);
         let gr = _mm256_permutevar8x32_ps(_mm256_loadu_ps(planar[1].as_ptr().add(8 * g)), idx[1]);
         let b = _mm256_permutevar8x32_ps(_mm256_loadu_ps(planar[2].as_ptr().add(8 * g)), idx[2]);
@@ -391,10 +391,10 @@ unsafe fn interleave3_avx2(planar: &[[f32; crate::math::LANES]; 3], flat: &mut [
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline]
-unsafe fn deinterleave3_avx2(flat: &[f32], planar: &mut [[f32; crate::math::LANES]; 3]) {
+unsafe fn deinterleave3_avx2(flat: &[f32], planar: &mut [[f32; LANES]; 3]) {
     use std::arch::x86_64::*;
     let inv = PERM_INV.map(|p| _mm256_loadu_si256(p.as_ptr().cast()));
-    for g in 0..crate::math::LANES / 8 {
+    for g in 0..LANES / 8 {
         let p = flat.as_ptr().add(24 * g);
         let (i0, i1, i2) = (
             _mm256_loadu_ps(p),
@@ -430,7 +430,7 @@ unsafe fn deinterleave3_avx2(flat: &[f32], planar: &mut [[f32; crate::math::LANE
 /// for its instruction set.
 macro_rules! for_blocks {
     ($input:expr, $out:expr, |$h:ident| $block:expr) => {{
-        use $crate::math::LANES;
+        use $crate::simd::LANES;
         let (input, out): (&[f32], &mut [[f32; 3]]) = ($input, $out);
         let n = input.len().min(out.len());
         let (input, out) = (&input[..n], &mut out[..n]);
@@ -488,7 +488,7 @@ const AVX512_INTERLEAVE: [([i32; 16], [i32; 16], u16); 3] = {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 #[inline]
-unsafe fn interleave3_avx512(planar: &[[f32; crate::math::LANES]; 3], flat: &mut [f32]) {
+unsafe fn interleave3_avx512(planar: &[[f32; LANES]; 3], flat: &mut [f32]) {
     use std::arch::x86_64::*;
     let idx = AVX512_INTERLEAVE.map(|(rg, b, mask)| {
         (
@@ -497,7 +497,7 @@ unsafe fn interleave3_avx512(planar: &[[f32; crate::math::LANES]; 3], flat: &mut
             mask,
         )
     });
-    for half in 0..crate::math::LANES / 16 {
+    for half in 0..LANES / 16 {
         let r = _mm512_loadu_ps(planar[0].as_ptr().add(16 * half));
         let g = _mm512_loadu_ps(planar[1].as_ptr().add(16 * half));
         let b = _mm512_loadu_ps(planar[2].as_ptr().add(16 * half));

@@ -5,7 +5,8 @@
 //! the compiler vectorises them.
 
 use super::{Display, Tonemap, XYZ_TO_LINEAR_SRGB};
-use crate::math::{exp2m1_f32_at, LANES};
+use crate::math::exp2m1_f32_at;
+use crate::simd::LANES;
 
 /// Luminance (kcd/m²) at or below which a colour is treated as black: the tone maps'
 /// `Y'/Y` is then taken at its limit, never 0/0.

@@ -8,7 +8,7 @@
 //!   |Δ| ≤ 2e-6, and ≤ 1e-5 of the largest channel where that exceeds 1e-2;
 //! - Hosek–Wilkie XYZ: |Δ| ≤ 1e-6 of the magnitude of the terms eq. 9 sums.
 //!
-//! Rows of 70 directions: two full blocks of [`domegen::math::LANES`] (32) and a padded
+//! Rows of 70 directions: two full blocks of [`domegen::simd::LANES`] (32) and a padded
 //! remainder, so both code paths of each kernel run.
 
 use domegen::bake::display_linear_rgb;

@@ -31,7 +31,8 @@
 
 use super::{Distribution, CHI_DENOMINATOR_MIN};
 use crate::frame::{sin_cos_zenith, SkyAngles};
-use crate::math::{asin_f32_at, exp2m1_f32_at, LANES};
+use crate::math::{asin_f32_at, exp2m1_f32_at};
+use crate::simd::LANES;
 use crate::sky::preetham::kernel::hav;
 
 /// Per-sky constants of the f32 kernel.

@@ -20,8 +20,8 @@
 
 use crate::colour::{Display, Tonemap, MIN_CHROMATICITY_Y, XYZ_TO_LINEAR_SRGB};
 use crate::frame::sin_cos_zenith;
-use crate::math::{asin_f32_at, exp2_in_range_at, exp2m1_f32_at, LANES};
-use crate::simd::madd;
+use crate::math::{asin_f32_at, exp2_in_range_at, exp2m1_f32_at};
+use crate::simd::{madd, LANES};
 use crate::sky::preetham::Preetham1999;
 
 /// `hav x = sin²(x/2)`, in f64.
