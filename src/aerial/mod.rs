@@ -53,7 +53,7 @@
 //! a tone map `g` with `0 ≤ g' ≤ 1` and `0 ≤ g(u)/u ≤ 1` (seed, Reinhard) and
 //! `k = 2^EV / 25`, the displayed channels differ from the dome's by at most
 //! `k (|ΔL_c| + |L_sky,c| · |ΔY| / min(Y, Y_sky))`, where `ΔL = L − L_sky` and `ΔY` is its
-//! luminance (`tests/outputs/terrain.rs` checks both bounds).
+//! luminance (`tests/models/aerial.rs` checks both bounds).
 //!
 //! [`single_scattering_sun`] is the alternative closed form with explicit phase functions
 //! (sun only, constant density); it does not tend to the dome's colour and is not used by

@@ -7,6 +7,7 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod aerial;
 mod delta_e;
 mod fast_path;
 mod hosek_wilkie;
