@@ -190,3 +190,165 @@ pub fn frame_files(dir: &std::path::Path) -> Vec<String> {
     v.sort();
     v
 }
+
+/// A `.glb` read back: the JSON and BIN chunks as `gltf::binary::Glb` splits them, and,
+/// when the `gltf` crate accepts the document, the document with its buffers and images
+/// (`gltf::import_slice`). The animated file's morph-target `COLOR_0` and
+/// `KHR_animation_pointer` channels are outside what `gltf` 1.4 models, so their
+/// accessors are read from the JSON by [`Glb::floats`].
+pub struct Glb {
+    /// The JSON chunk.
+    pub json: serde_json::Value,
+    /// The BIN chunk.
+    pub bin: Vec<u8>,
+    imported: Option<(
+        gltf::Document,
+        Vec<gltf::buffer::Data>,
+        Vec<gltf::image::Data>,
+    )>,
+}
+
+/// Decodes one component from its little-endian bytes.
+type Decoder = Box<dyn Fn(&[u8]) -> f32>;
+
+impl Glb {
+    /// Reads and splits `path`; panics with the path if it is not a GLB.
+    pub fn read(path: &std::path::Path) -> Self {
+        let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        Self::from_bytes(&bytes).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    }
+
+    /// Splits GLB bytes into their chunks and imports them if the `gltf` crate can.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
+        let glb = gltf::binary::Glb::from_slice(bytes).map_err(|e| e.to_string())?;
+        let json = serde_json::from_slice(&glb.json).map_err(|e| e.to_string())?;
+        let bin = glb.bin.map(|b| b.into_owned()).unwrap_or_default();
+        Ok(Self {
+            json,
+            bin,
+            imported: gltf::import_slice(bytes).ok(),
+        })
+    }
+
+    fn imported(
+        &self,
+    ) -> &(
+        gltf::Document,
+        Vec<gltf::buffer::Data>,
+        Vec<gltf::image::Data>,
+    ) {
+        self.imported
+            .as_ref()
+            .expect("the gltf crate imports this file")
+    }
+
+    /// The document as the `gltf` crate reads it.
+    pub fn document(&self) -> &gltf::Document {
+        &self.imported().0
+    }
+
+    /// The decoded images.
+    pub fn images(&self) -> &[gltf::image::Data] {
+        &self.imported().2
+    }
+
+    fn mesh(&self, mesh: usize) -> gltf::Mesh<'_> {
+        self.document().meshes().nth(mesh).expect("the mesh")
+    }
+
+    fn first_primitive(&self, mesh: usize) -> gltf::Primitive<'_> {
+        self.mesh(mesh).primitives().next().expect("a primitive")
+    }
+
+    /// The meshes' names, in order (`""` for an unnamed mesh).
+    pub fn mesh_names(&self) -> Vec<String> {
+        self.document()
+            .meshes()
+            .map(|m| m.name().unwrap_or("").to_string())
+            .collect()
+    }
+
+    /// POSITION of mesh `mesh`'s first primitive.
+    pub fn positions(&self, mesh: usize) -> Vec<[f32; 3]> {
+        let (p, buffers) = (self.first_primitive(mesh), &self.imported().1);
+        let r = p.reader(|b| Some(&buffers[b.index()].0[..]));
+        let positions = r.read_positions().expect("POSITION").collect();
+        positions
+    }
+
+    /// COLOR_0 of mesh `mesh`'s first primitive as RGB floats (empty without COLOR_0).
+    pub fn colours(&self, mesh: usize) -> Vec<[f32; 3]> {
+        let (p, buffers) = (self.first_primitive(mesh), &self.imported().1);
+        let r = p.reader(|b| Some(&buffers[b.index()].0[..]));
+        let colours = r
+            .read_colors(0)
+            .map(|c| c.into_rgb_f32().collect())
+            .unwrap_or_default();
+        colours
+    }
+
+    /// The triangle indices of mesh `mesh`'s first primitive.
+    pub fn indices(&self, mesh: usize) -> Vec<u32> {
+        let (p, buffers) = (self.first_primitive(mesh), &self.imported().1);
+        let r = p.reader(|b| Some(&buffers[b.index()].0[..]));
+        let indices = r.read_indices().expect("indices").into_u32().collect();
+        indices
+    }
+
+    /// Mesh `mesh`'s `extras`, parsed (`Null` without).
+    pub fn extras(&self, mesh: usize) -> serde_json::Value {
+        self.mesh(mesh)
+            .extras()
+            .as_ref()
+            .map(|e| serde_json::from_str(e.get()).unwrap())
+            .unwrap_or(serde_json::Value::Null)
+    }
+
+    /// Accessor `i` as decoded floats, `components` per element, read from the JSON
+    /// chunk and the BIN chunk (glTF 2.0 §3.6.2; §3.11 "normalized" integers).
+    pub fn floats(&self, i: u64) -> (Vec<f32>, usize) {
+        let a = &self.json["accessors"][i as usize];
+        let comps = match a["type"].as_str().unwrap() {
+            "SCALAR" => 1,
+            "VEC2" => 2,
+            "VEC3" => 3,
+            "VEC4" => 4,
+            t => panic!("accessor type {t}"),
+        };
+        let count = a["count"].as_u64().unwrap() as usize;
+        if a.get("bufferView").is_none() {
+            assert!(a.get("sparse").is_none());
+            return (vec![0.0; count * comps], comps); // glTF 2.0 §3.6.2.1: all zeros
+        }
+        let normalized = a["normalized"].as_bool().unwrap_or(false);
+        let (size, decode): (usize, Decoder) = match a["componentType"].as_u64().unwrap() {
+            5126 => (4, Box::new(|s| f32::from_le_bytes(s.try_into().unwrap()))),
+            5122 if normalized => (
+                2,
+                Box::new(|s| {
+                    (i16::from_le_bytes(s.try_into().unwrap()) as f32 / 32767.0).max(-1.0)
+                }),
+            ),
+            5123 if normalized => (
+                2,
+                Box::new(|s| u16::from_le_bytes(s.try_into().unwrap()) as f32 / 65535.0),
+            ),
+            5121 if normalized => (1, Box::new(|s| s[0] as f32 / 255.0)),
+            c => panic!("component type {c} (normalized {normalized})"),
+        };
+        let view = &self.json["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
+        let start = view["byteOffset"].as_u64().unwrap_or(0) as usize
+            + a["byteOffset"].as_u64().unwrap_or(0) as usize;
+        let stride = view["byteStride"]
+            .as_u64()
+            .map_or(size * comps, |s| s as usize);
+        let mut out = Vec::with_capacity(count * comps);
+        for e in 0..count {
+            for c in 0..comps {
+                let o = start + e * stride + c * size;
+                out.push(decode(&self.bin[o..o + size]));
+            }
+        }
+        (out, comps)
+    }
+}

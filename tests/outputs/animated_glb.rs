@@ -15,9 +15,8 @@ type Edit = Box<dyn Fn(&mut serde_json::Value)>;
 
 /// Splits a GLB into its JSON value and BIN chunk.
 fn split(bytes: &[u8]) -> (serde_json::Value, Vec<u8>) {
-    let n = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
-    let json = serde_json::from_slice(&bytes[20..20 + n]).unwrap();
-    (json, bytes[20 + n + 8..].to_vec())
+    let glb = crate::common::Glb::from_bytes(bytes).unwrap();
+    (glb.json, glb.bin)
 }
 
 fn join(json: &serde_json::Value, bin: &[u8]) -> Vec<u8> {

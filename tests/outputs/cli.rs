@@ -16,14 +16,10 @@ fn files_in(dir: &Path) -> Vec<PathBuf> {
 }
 
 fn colours_of(path: &Path) -> (Vec<[f32; 3]>, Vec<[f32; 3]>, serde_json::Value) {
-    let (doc, buffers, _) = gltf::import(path).expect("gltf import");
-    let mesh = doc.meshes().next().unwrap();
-    let extras: serde_json::Value =
-        serde_json::from_str(mesh.extras().as_ref().unwrap().get()).unwrap();
-    let prim = mesh.primitives().next().unwrap();
-    let reader = prim.reader(|b| Some(&buffers[b.index()].0[..]));
-    let pos: Vec<[f32; 3]> = reader.read_positions().unwrap().collect();
-    let col: Vec<[f32; 3]> = reader.read_colors(0).unwrap().into_rgb_f32().collect();
+    let glb = common::Glb::read(path);
+    let (pos, col, extras) = (glb.positions(0), glb.colours(0), glb.extras(0));
+    assert!(!col.is_empty(), "{}: COLOR_0", path.display());
+    assert!(extras.is_object(), "{}: mesh extras", path.display());
     (pos, col, extras)
 }
 

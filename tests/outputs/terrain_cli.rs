@@ -2,26 +2,18 @@
 //! baked COLOR_0; a dome-only run has no terrain and does no terrain work; aerial
 //! perspective changes distant colours only when it is on; bad terrain input is refused.
 
-use crate::common::domegen;
+use crate::common::{domegen, Glb};
 use std::path::Path;
 
 /// A mesh's name, POSITION and COLOR_0 as read back.
 type MeshData = (String, Vec<[f32; 3]>, Vec<[f32; 3]>);
 
 fn meshes(path: &Path) -> Vec<MeshData> {
-    let (doc, buffers, _) = gltf::import(path).unwrap();
-    doc.meshes()
-        .map(|m| {
-            let p = m.primitives().next().unwrap();
-            let r = p.reader(|b| Some(&buffers[b.index()].0[..]));
-            (
-                m.name().unwrap_or("").to_string(),
-                r.read_positions().unwrap().collect(),
-                r.read_colors(0)
-                    .map(|c| c.into_rgb_f32().collect())
-                    .unwrap_or_default(),
-            )
-        })
+    let glb = Glb::read(path);
+    glb.mesh_names()
+        .into_iter()
+        .enumerate()
+        .map(|(i, name)| (name, glb.positions(i), glb.colours(i)))
         .collect()
 }
 

@@ -1,9 +1,10 @@
-//! `timelapse --animate`: the whole sequence in one `.glb`, read here by a small GLB
-//! reader of its own (JSON chunk, BIN chunk, accessors decoded per glTF 2.0 §3.6.2 and
-//! §3.11 "normalized"), independent of domegen's and the `gltf` crate's readers, and
-//! held against the frame folder written by the same run.
+//! `timelapse --animate`: the whole sequence in one `.glb`, read with the shared
+//! [`Glb`] reader (chunks split by `gltf::binary::Glb`; the morph targets' and animation
+//! channels' accessors decoded from the JSON per glTF 2.0 §3.6.2 and §3.11 "normalized",
+//! independently of domegen's read-back), and held against the frame folder written by
+//! the same run.
 
-use crate::common::{domegen, domegen_ok as ok};
+use crate::common::{domegen, domegen_ok as ok, Glb};
 use serde_json::Value;
 use std::path::Path;
 
@@ -57,84 +58,13 @@ fn strs(v: &[String]) -> Vec<&str> {
     v.iter().map(String::as_str).collect()
 }
 
-/// Decodes one component from its little-endian bytes.
-type Decoder = Box<dyn Fn(&[u8]) -> f32>;
-
-/// A GLB read by hand.
-struct Glb {
-    json: Value,
-    bin: Vec<u8>,
-}
-
+/// What the animated file holds beyond what the `gltf` crate models, read from its JSON.
 impl Glb {
-    fn read(path: &Path) -> Self {
-        let b = std::fs::read(path).unwrap();
-        assert_eq!(&b[0..4], b"glTF", "{}", path.display());
-        let u32_at = |i: usize| u32::from_le_bytes(b[i..i + 4].try_into().unwrap()) as usize;
-        let json_len = u32_at(12);
-        assert_eq!(&b[16..20], b"JSON");
-        let json = serde_json::from_slice(&b[20..20 + json_len]).unwrap();
-        let at = 20 + json_len;
-        let bin_len = u32_at(at);
-        assert_eq!(&b[at + 4..at + 8], b"BIN\0");
-        Self {
-            json,
-            bin: b[at + 8..at + 8 + bin_len].to_vec(),
-        }
-    }
-
-    /// Accessor `i` as decoded floats, `components` per element.
-    fn floats(&self, i: u64) -> (Vec<f32>, usize) {
-        let a = &self.json["accessors"][i as usize];
-        let comps = match a["type"].as_str().unwrap() {
-            "SCALAR" => 1,
-            "VEC2" => 2,
-            "VEC3" => 3,
-            "VEC4" => 4,
-            t => panic!("accessor type {t}"),
-        };
-        let count = a["count"].as_u64().unwrap() as usize;
-        if a.get("bufferView").is_none() {
-            assert!(a.get("sparse").is_none());
-            return (vec![0.0; count * comps], comps); // glTF 2.0 §3.6.2.1: all zeros
-        }
-        let normalized = a["normalized"].as_bool().unwrap_or(false);
-        let (size, decode): (usize, Decoder) = match a["componentType"].as_u64().unwrap() {
-            5126 => (4, Box::new(|s| f32::from_le_bytes(s.try_into().unwrap()))),
-            5122 if normalized => (
-                2,
-                Box::new(|s| {
-                    (i16::from_le_bytes(s.try_into().unwrap()) as f32 / 32767.0).max(-1.0)
-                }),
-            ),
-            5123 if normalized => (
-                2,
-                Box::new(|s| u16::from_le_bytes(s.try_into().unwrap()) as f32 / 65535.0),
-            ),
-            5121 if normalized => (1, Box::new(|s| s[0] as f32 / 255.0)),
-            c => panic!("component type {c} (normalized {normalized})"),
-        };
-        let view = &self.json["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
-        let start = view["byteOffset"].as_u64().unwrap_or(0) as usize
-            + a["byteOffset"].as_u64().unwrap_or(0) as usize;
-        let stride = view["byteStride"]
-            .as_u64()
-            .map_or(size * comps, |s| s as usize);
-        let mut out = Vec::with_capacity(count * comps);
-        for e in 0..count {
-            for c in 0..comps {
-                let o = start + e * stride + c * size;
-                out.push(decode(&self.bin[o..o + size]));
-            }
-        }
-        (out, comps)
-    }
-
     fn primitive(&self) -> &Value {
         &self.json["meshes"][0]["primitives"][0]
     }
 
-    fn colours(&self) -> Vec<f32> {
+    fn colour_floats(&self) -> Vec<f32> {
         self.floats(self.primitive()["attributes"]["COLOR_0"].as_u64().unwrap())
             .0
     }
@@ -154,7 +84,7 @@ impl Glb {
             .unwrap_or_default()
     }
 
-    fn extras(&self) -> &Value {
+    fn json_extras(&self) -> &Value {
         &self.json["meshes"][0]["extras"]
     }
 
@@ -218,7 +148,7 @@ impl Glb {
 }
 
 fn keyframes(glb: &Glb) -> Vec<Value> {
-    glb.extras()["animation"]["keyframes"]
+    glb.json_extras()["animation"]["keyframes"]
         .as_array()
         .unwrap()
         .clone()
@@ -248,7 +178,7 @@ fn check_against_frames(dir: &Path, anim: &str, tolerance: f32) -> usize {
         written.len(),
         "keyframes are the written frames"
     );
-    let base = glb.colours();
+    let base = glb.colour_floats();
     let targets = glb.targets();
     assert_eq!(
         targets.len(),
@@ -258,7 +188,7 @@ fn check_against_frames(dir: &Path, anim: &str, tolerance: f32) -> usize {
     for (k, (key, frame)) in keys.iter().zip(&written).enumerate() {
         assert_eq!(key["time_utc"], frame["time_utc"]);
         let file = Glb::read(&dir.join("frames").join(frame["file"].as_str().unwrap()));
-        let want = file.colours();
+        let want = file.colour_floats();
         assert_eq!(want.len(), base.len());
         let mut worst = 0.0f32;
         for (v, w) in want.iter().enumerate() {
@@ -371,7 +301,10 @@ fn time_axis_maps_to_local_time_across_midnight() {
     let glb = Glb::read(&dir.path().join("night.glb"));
     let keys = keyframes(&glb);
     assert_eq!(keys.len(), 13, "18:00 to 06:00 hourly, the sun always up");
-    assert_eq!(glb.extras()["animation"]["gaps"], serde_json::json!([]));
+    assert_eq!(
+        glb.json_extras()["animation"]["gaps"],
+        serde_json::json!([])
+    );
     let (times, weights) = glb.channel("weights");
     let t0 = utc_seconds(keys[0]["time_utc"].as_str().unwrap());
     for (k, key) in keys.iter().enumerate() {
@@ -470,7 +403,7 @@ fn one_keyframe_is_a_plain_dome() {
     .unwrap();
     let name = manifest["frames"][0]["file"].as_str().unwrap();
     let frame = Glb::read(&dir.path().join("frames").join(name));
-    assert_eq!(glb.colours(), frame.colours());
+    assert_eq!(glb.colour_floats(), frame.colour_floats());
 }
 
 /// Frames with the sun below the horizon are left out and recorded as a gap; with the
@@ -490,7 +423,7 @@ fn night_frames_are_a_gap_unless_night_fills_them() {
     ]);
     let out = ok(&strs(&args), dir.path());
     let glb = Glb::read(&dir.path().join("a.glb"));
-    let gaps = glb.extras()["animation"]["gaps"]
+    let gaps = glb.json_extras()["animation"]["gaps"]
         .as_array()
         .unwrap()
         .clone();
@@ -528,7 +461,10 @@ fn night_frames_are_a_gap_unless_night_fills_them() {
         19,
         "16:00 to 10:00 hourly, every frame"
     );
-    assert_eq!(glb.extras()["animation"]["gaps"], serde_json::json!([]));
+    assert_eq!(
+        glb.json_extras()["animation"]["gaps"],
+        serde_json::json!([])
+    );
     let skies: Vec<&str> = keyframes(&glb)
         .iter()
         .map(|k| {
@@ -640,7 +576,7 @@ fn max_error_animation_is_on_the_frames_mesh() {
         &std::fs::read_to_string(dir.path().join("frames/manifest.json")).unwrap(),
     )
     .unwrap();
-    let block = &glb.extras()["animation"]["max_error"];
+    let block = &glb.json_extras()["animation"]["max_error"];
     assert_eq!(
         block, &manifest["dome"]["max_error"],
         "the animated file records the manifest's choice"
@@ -656,7 +592,7 @@ fn max_error_animation_is_on_the_frames_mesh() {
         assert!(key["achieved_max_de00"].as_f64().unwrap() <= BOUND);
     }
     assert_eq!(
-        glb.extras()["segments"],
+        glb.json_extras()["segments"],
         manifest["dome"]["segments"],
         "the file names the chosen mesh's segments"
     );

@@ -85,32 +85,25 @@ struct Frame {
 }
 
 fn read_frame(path: &Path) -> Frame {
-    let (doc, buffers, _) = gltf::import(path).unwrap();
-    let mesh = doc.meshes().next().unwrap();
-    let extras = serde_json::from_str(mesh.extras().as_ref().unwrap().get()).unwrap();
-    let p = mesh.primitives().next().unwrap();
-    let r = p.reader(|b| Some(&buffers[b.index()]));
-    let dirs = r
-        .read_positions()
-        .unwrap()
+    let glb = crate::common::Glb::read(path);
+    let extras = glb.extras(0);
+    assert!(extras.is_object(), "{}: mesh extras", path.display());
+    let dirs = glb
+        .positions(0)
+        .into_iter()
         .map(|q| {
             let q = q.map(|c| c as f64);
             let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
             q.map(|c| c / n)
         })
         .collect();
-    let colours = r
-        .read_colors(0)
-        .unwrap()
-        .into_rgb_f32()
+    let colours: Vec<[f64; 3]> = glb
+        .colours(0)
+        .into_iter()
         .map(|c| c.map(|x| x as f64))
         .collect();
-    let idx: Vec<usize> = r
-        .read_indices()
-        .unwrap()
-        .into_u32()
-        .map(|i| i as usize)
-        .collect();
+    assert!(!colours.is_empty(), "{}: COLOR_0", path.display());
+    let idx: Vec<usize> = glb.indices(0).into_iter().map(|i| i as usize).collect();
     let triangles = idx.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
     Frame {
         dirs,
