@@ -56,3 +56,24 @@ pub mod solar;
 pub mod sun;
 
 pub use error::{Error, Parameter, ParameterError};
+
+/// The library's property tests: `cases` cases on a fixed seed, `DOMEGEN_PROPTEST_SEED`
+/// when set (a u64), else `default_seed`, printed with `name`. Failures are still
+/// persisted in `proptest-regressions/` and replayed first.
+#[cfg(test)]
+pub(crate) fn proptest_config(
+    name: &str,
+    cases: u32,
+    default_seed: u64,
+) -> proptest::test_runner::Config {
+    let seed = std::env::var("DOMEGEN_PROPTEST_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default_seed);
+    eprintln!("{name}: seed {seed} (DOMEGEN_PROPTEST_SEED)");
+    proptest::test_runner::Config {
+        cases,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(seed),
+        ..proptest::test_runner::Config::default()
+    }
+}

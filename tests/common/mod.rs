@@ -352,3 +352,25 @@ impl Glb {
         (out, comps)
     }
 }
+
+/// A property test's seed: `DOMEGEN_PROPTEST_SEED` when set (a u64), else `default`;
+/// printed with `name` so a failure can be rerun from the log.
+pub fn proptest_seed(name: &str, default: u64) -> u64 {
+    let seed = std::env::var("DOMEGEN_PROPTEST_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default);
+    eprintln!("{name}: seed {seed} (DOMEGEN_PROPTEST_SEED)");
+    seed
+}
+
+/// A property-test configuration of `cases` cases on [`proptest_seed`]'s seed, without
+/// failure persistence (the seed reproduces a failure).
+pub fn proptest_config(name: &str, cases: u32, default_seed: u64) -> proptest::test_runner::Config {
+    proptest::test_runner::Config {
+        cases,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(proptest_seed(name, default_seed)),
+        failure_persistence: None,
+        ..proptest::test_runner::Config::default()
+    }
+}

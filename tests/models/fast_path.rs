@@ -22,12 +22,11 @@ const REL_BOUND: f64 = 1e-5;
 
 #[test]
 fn f32_kernel_agrees_with_f64_over_the_whole_domain() {
-    let seed = std::env::var("DOMEGEN_PROPTEST_SEED")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0xFA57_0F32u64);
     let cases = 4000;
-    eprintln!("f32 vs f64: {cases} skies × 64 directions, seed {seed}");
+    let seed = crate::common::proptest_seed(
+        &format!("f32 vs f64: {cases} skies × 64 directions"),
+        0xFA57_0F32,
+    );
     let mut runner = TestRunner::new(Config {
         cases,
         rng_seed: RngSeed::Fixed(seed),

@@ -194,7 +194,7 @@ fn term_scale(sky: &HosekWilkie2012, c: usize, view: [f64; 3]) -> f64 {
 
 #[test]
 fn f32_kernel_agrees_with_f64_over_the_whole_domain() {
-    let seed = 0x4057_3C12u64;
+    let seed = crate::common::proptest_seed("hosek_wilkie f32 vs f64", 0x4057_3C12);
     let cases = 1500;
     // (worst relative to the term scale, where, worst plain relative where the value is at
     // least a tenth of its terms, directions checked)
@@ -319,21 +319,24 @@ fn no_nan_inf_or_negative_over_the_domain() {
         -TAU..=TAU,
         prop::collection::vec((edge(0.0, PI), 0.0..TAU), 32),
     );
-    runner(1000, 0x5A7E_0001)
-        .run(&strategy, |(t, albedo, sz, sa, views)| {
-            let sky = HosekWilkie2012::new(
-                t,
-                albedo,
-                SkyAngles {
-                    zenith: sz,
-                    azimuth: sa,
-                },
-            )
-            .unwrap();
-            assert_sane(&sky, &views);
-            Ok(())
-        })
+    runner(
+        1000,
+        crate::common::proptest_seed("hosek_wilkie no NaN, inf or negative", 0x5A7E_0001),
+    )
+    .run(&strategy, |(t, albedo, sz, sa, views)| {
+        let sky = HosekWilkie2012::new(
+            t,
+            albedo,
+            SkyAngles {
+                zenith: sz,
+                azimuth: sa,
+            },
+        )
         .unwrap();
+        assert_sane(&sky, &views);
+        Ok(())
+    })
+    .unwrap();
     assert!(n > 10_000, "{n} values checked");
 }
 

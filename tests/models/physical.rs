@@ -482,7 +482,7 @@ fn check_finite(sky: &PhysicalSky, v: [f64; 3]) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(crate::common::proptest_config("physical sky domain", 64, 0x9A75_0064))]
 
     /// Any sun in the domain, any view (the whole sphere, the grazing horizon ray, the
     /// antisolar point): finite, non-negative, f32 equal to f64.

@@ -18,13 +18,6 @@ use proptest::test_runner::{Config, RngSeed, TestRunner};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-fn seed() -> u64 {
-    std::env::var("DOMEGEN_PROPTEST_SEED")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0x5EED_D0E5_1999)
-}
-
 /// Runs a property over `cases` samples with the printed seed; returns how many ran.
 fn check<S: Strategy>(
     name: &str,
@@ -35,8 +28,7 @@ fn check<S: Strategy>(
 where
     S::Value: std::fmt::Debug,
 {
-    let seed = seed();
-    eprintln!("{name}: {cases} cases, seed {seed} (DOMEGEN_PROPTEST_SEED)");
+    let seed = crate::common::proptest_seed(&format!("{name}: {cases} cases"), 0x5EED_D0E5_1999);
     let mut runner = TestRunner::new(Config {
         cases,
         rng_seed: RngSeed::Fixed(seed),

@@ -102,46 +102,49 @@ fn preetham_paths_agree_with_f64() {
                 Just(Tonemap::AcesFilmic)
             ],
         );
-        runner(3000, 0x51AD_0001)
-            .run(&strategy, |(t, sz, sa, vz, azimuths, tonemap)| {
-                let sun = SkyAngles {
-                    zenith: sz,
-                    azimuth: sa,
-                };
-                let sky = Preetham1999::new(t, sun).unwrap();
-                let display = SkyKernelF32::new(&sky, tonemap);
-                let xyz = SkyKernelF32::new(&sky, Tonemap::None);
-                let table = display.azimuth_table(azimuths.iter().copied());
-                let mut a = vec![[0.0f32; 3]; COLUMNS];
-                let mut b = vec![[0.0f32; 3]; COLUMNS];
-                display.eval_row_on(path, &display.row(vz), &table, &mut a);
-                xyz.eval_row_xyz_on(path, &xyz.row(vz), &table, &mut b);
-                DisplayF32::new(tonemap).apply_on(path, &mut b);
-                for (j, &va) in azimuths.iter().enumerate() {
-                    let view = SkyAngles {
-                        zenith: vz,
-                        azimuth: va,
-                    }
-                    .direction();
-                    let want = display_linear_rgb(&sky, tonemap, view);
-                    let at = format!(
-                        "{} T={t} sun=({sz},{sa}) view=({vz},{va}) {tonemap:?}",
-                        path.name()
-                    );
-                    worst.set(worst.get().max(check_rgb(
-                        a[j],
-                        want,
-                        &format!("{at} display kernel"),
-                    )?));
-                    worst.set(worst.get().max(check_rgb(
-                        b[j],
-                        want,
-                        &format!("{at} xyz + DisplayF32"),
-                    )?));
+        runner(
+            3000,
+            crate::common::proptest_seed(&format!("preetham on {}", path.name()), 0x51AD_0001),
+        )
+        .run(&strategy, |(t, sz, sa, vz, azimuths, tonemap)| {
+            let sun = SkyAngles {
+                zenith: sz,
+                azimuth: sa,
+            };
+            let sky = Preetham1999::new(t, sun).unwrap();
+            let display = SkyKernelF32::new(&sky, tonemap);
+            let xyz = SkyKernelF32::new(&sky, Tonemap::None);
+            let table = display.azimuth_table(azimuths.iter().copied());
+            let mut a = vec![[0.0f32; 3]; COLUMNS];
+            let mut b = vec![[0.0f32; 3]; COLUMNS];
+            display.eval_row_on(path, &display.row(vz), &table, &mut a);
+            xyz.eval_row_xyz_on(path, &xyz.row(vz), &table, &mut b);
+            DisplayF32::new(tonemap).apply_on(path, &mut b);
+            for (j, &va) in azimuths.iter().enumerate() {
+                let view = SkyAngles {
+                    zenith: vz,
+                    azimuth: va,
                 }
-                Ok(())
-            })
-            .unwrap_or_else(|e| panic!("{}: {e}", path.name()));
+                .direction();
+                let want = display_linear_rgb(&sky, tonemap, view);
+                let at = format!(
+                    "{} T={t} sun=({sz},{sa}) view=({vz},{va}) {tonemap:?}",
+                    path.name()
+                );
+                worst.set(
+                    worst
+                        .get()
+                        .max(check_rgb(a[j], want, &format!("{at} display kernel"))?),
+                );
+                worst.set(worst.get().max(check_rgb(
+                    b[j],
+                    want,
+                    &format!("{at} xyz + DisplayF32"),
+                )?));
+            }
+            Ok(())
+        })
+        .unwrap_or_else(|e| panic!("{}: {e}", path.name()));
         eprintln!(
             "preetham, path {}: worst |Δ| = {:e}",
             path.name(),
@@ -179,7 +182,10 @@ fn hosek_wilkie_paths_agree_with_f64() {
             edge(0.0, PI),
             prop::collection::vec(0.0..TAU, COLUMNS),
         );
-        runner(2000, 0x51AD_0002)
+        runner(
+            2000,
+            crate::common::proptest_seed(&format!("hosek_wilkie on {}", path.name()), 0x51AD_0002),
+        )
             .run(&strategy, |(t, albedo, sz, sa, vz, mut azimuths)| {
                 let sun = SkyAngles { zenith: sz, azimuth: sa };
                 let sky = HosekWilkie2012::new(t, albedo, sun).unwrap();

@@ -1284,10 +1284,11 @@ fn every_numeric_flag_prints_a_refused_value_outside_its_printed_range() {
     use proptest::test_runner::{Config, RngSeed, TestRunner};
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
+    let seed = crate::common::proptest_seed("refused values of every numeric flag", 0x5EED_0016);
     for nf in numeric_flags() {
         let mut runner = TestRunner::new(Config {
             cases: 12,
-            rng_seed: RngSeed::Fixed(0x5EED_0016),
+            rng_seed: RngSeed::Fixed(seed),
             failure_persistence: None,
             ..Config::default()
         });

@@ -278,11 +278,7 @@ fn hard_cases_zenith_and_grazing_sun() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: 512,
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(crate::common::proptest_config("sun light domain", 512, 0x5A11_0512))]
     #[test]
     fn whole_domain_is_finite_and_normalised(
         t in prop_oneof![1 => Just(1.0), 1 => Just(10.0), 6 => 1.0f64..=10.0],

@@ -492,17 +492,9 @@ fn albedo_ramp_puts_rock_on_slopes_and_snow_up_high() {
 // ---------------------------------------------------------------------------------------
 // The whole domain.
 
-fn seed() -> u64 {
-    std::env::var("DOMEGEN_PROPTEST_SEED")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0x7E44_A1A1_1999)
-}
-
 #[test]
 fn colours_are_finite_and_in_range_over_the_domain() {
-    let seed = seed();
-    eprintln!("terrain sweep: seed {seed} (DOMEGEN_PROPTEST_SEED)");
+    let seed = crate::common::proptest_seed("terrain sweep", 0x7E44_A1A1_1999);
     let mut runner = TestRunner::new(Config {
         cases: 3000,
         rng_seed: RngSeed::Fixed(seed),

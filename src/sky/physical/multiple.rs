@@ -582,7 +582,7 @@ mod tests {
     }
 
     proptest::proptest! {
-        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(400))]
+        #![proptest_config(crate::proptest_config("shadow interval", 400, 0x5AD0_0400))]
         /// Along any ray, by brute force on 400 points: no point inside the shadow
         /// interval sees any of the sun (no light is skipped), and every point that
         /// does not see a sun of twice the disc's radius lies inside it (the interval

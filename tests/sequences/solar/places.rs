@@ -332,7 +332,7 @@ fn spa_blames_delta_t_for_a_time_scale_outside_the_algorithm() {
 }
 
 proptest::proptest! {
-    #![proptest_config(proptest::test_runner::Config::with_cases(2000))]
+    #![proptest_config(crate::common::proptest_config("solar instants and observers", 2000, 0x50DA_2000))]
     /// Over the whole domain (every supported instant, every observer the standard
     /// atmosphere gives air for) the estimated-ΔT position is finite and in range, and
     /// refraction only ever lifts the sun, by at most the horizon value of equation 42
