@@ -1,6 +1,7 @@
 //! Criterion benchmarks of what accuracy costs in time: sky evaluation throughput
-//! (f64 reference path versus the f32 kernel), texture bakes with PNG encoding, and the
-//! README's one-dome command end to end. Inputs are fixed (no randomness); each
+//! (f64 reference path versus the f32 kernel), texture bakes with PNG encoding, the
+//! README's one-dome command end to end, and the 512² preview chart of a vertex-coloured
+//! and of a textured dome. Inputs are fixed (no randomness); each
 //! benchmark checks its output before timing it.
 //!
 //! `cargo bench --bench sky` (add `-- --quick` for a short run).
@@ -141,6 +142,43 @@ fn bench_dome(c: &mut Criterion) {
     g.finish();
 }
 
+/// The `--preview` chart at its default side (512²) of what a file holds: the mesh's
+/// interpolated vertex colours (64 and 256 segments) and a 2048 × 512 texture.
+fn bench_preview(c: &mut Criterion) {
+    use domegen::render::chart::{render_sky_chart, PreviewSource};
+    const SIDE: u32 = 512;
+    let sky = sky();
+    let mut g = c.benchmark_group("preview/512");
+    g.sample_size(20);
+    g.throughput(Throughput::Elements(SIDE as u64 * SIDE as u64));
+    for m in [64u32, 256] {
+        let mesh = DomeMesh::new(DomeSpec::new(m, None, 500.0, false).unwrap());
+        let colours = bake::bake_vertex_colours(&sky, &mesh, Tonemap::Seed, Precision::F32);
+        let source = PreviewSource::VertexColours {
+            mesh: &mesh,
+            colours: &colours,
+        };
+        let chart = render_sky_chart(source, SIDE).unwrap();
+        assert!(chart.get_pixel(SIDE / 2, SIDE / 2).0.iter().any(|&c| c > 0));
+        g.bench_function(format!("vertex_colours_{m}"), |bench| {
+            bench.iter(|| render_sky_chart(black_box(source), SIDE).unwrap())
+        });
+    }
+    let texture = bake::bake_texture(
+        &sky,
+        TextureSpec::new(2048, 512).unwrap(),
+        Tonemap::Seed,
+        Precision::F32,
+    );
+    let source = PreviewSource::Texture(&texture);
+    let chart = render_sky_chart(source, SIDE).unwrap();
+    assert!(chart.get_pixel(SIDE / 2, SIDE / 2).0.iter().any(|&c| c > 0));
+    g.bench_function("texture_2048x512", |bench| {
+        bench.iter(|| render_sky_chart(black_box(source), SIDE).unwrap())
+    });
+    g.finish();
+}
+
 /// A whole day at 1-minute steps (1440 frames; Golden, CO, at the June solstice), on one
 /// core and on all cores: the time-lapse speed target and the parallel speed-up.
 fn bench_timelapse(c: &mut Criterion) {
@@ -196,6 +234,7 @@ criterion_group!(
     bench_eval,
     bench_texture,
     bench_dome,
+    bench_preview,
     bench_timelapse
 );
 criterion_main!(benches);
