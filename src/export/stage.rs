@@ -713,14 +713,15 @@ mod length_tests {
         let dir = tempfile::tempdir().unwrap();
         let target = check_output_path(&dir.path().join("x.glb")).unwrap();
         let staged = StagedFile::write(&target, b"x", false).unwrap();
-        let name = staged.temp.path().file_name().unwrap().to_str().unwrap();
+        let name = staged.temp.file_name().unwrap().to_str().unwrap();
         assert!(
             name.starts_with(TEMP_PREFIX) && name.ends_with(TEMP_SUFFIX),
             "{name}"
         );
         assert_eq!(name.len(), STAGED_NAME_LEN, "{name}");
         assert_eq!(STAGED_NAME_LEN, ".domegen-XXXXXX.part".len());
-        let backup = backup_of(staged.temp.path()).unwrap();
+        std::fs::write(&target.resolved, b"old").unwrap();
+        let backup = backup_of(&target).unwrap();
         assert!(backup.file_name().unwrap().len() <= STAGED_NAME_LEN);
         assert!(crate::export::lock::LOCK_NAME.len() <= STAGED_NAME_LEN);
     }
