@@ -6,7 +6,7 @@
 //!
 //! `cargo bench --bench sky` (add `-- --quick` for a short run).
 
-use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{black_box, criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use domegen::bake::{self, Precision, TextureSpec};
 use domegen::colour::{yxy_to_display_linear_srgb, Tonemap};
 use domegen::frame::{angle_between, sin_cos_zenith};
@@ -149,7 +149,7 @@ fn bench_preview(c: &mut Criterion) {
     const SIDE: u32 = 512;
     let sky = sky();
     let mut g = c.benchmark_group("preview/512");
-    g.sample_size(20);
+    g.sample_size(20).sampling_mode(SamplingMode::Flat);
     g.throughput(Throughput::Elements(SIDE as u64 * SIDE as u64));
     for m in [64u32, 256] {
         let mesh = DomeMesh::new(DomeSpec::new(m, None, 500.0, false).unwrap());
