@@ -37,7 +37,8 @@ CIEDE2000 1 (a just-visible difference); the default 64 segments has mean 0.17, 
 
 Exit codes: 0 written, 2 bad input (nothing written), 1 failure while writing.";
 
-/// Bakes a Preetham 1999 daylight sky into a hemisphere sky-dome glTF binary (.glb).
+/// Bakes a sky (Preetham 1999, Hosek–Wilkie 2012 or a physical atmosphere) into a
+/// hemisphere sky-dome glTF binary (.glb).
 ///
 /// `domegen [OPTIONS] [OUT.glb]` writes one dome; `domegen timelapse ...` writes a
 /// sequence of domes over a day for a place.
@@ -218,7 +219,13 @@ pub struct DomeFlags {
     /// bins=N (wavelength bins, 12-48), transmittance=MUxR (table texels),
     /// transmittance-steps=N, multiple=MU_SxR, multiple-directions=N, multiple-steps=N,
     /// sky-view=AZIMUTHxUPxDOWN, sky-view-steps=N (sizes 2-8192, directions 4-8192, steps
-    /// 1-8192). The default preset is bins=16, transmittance=256x64,
+    /// 1-8192). Each table is bounded, which bounds its build time and memory:
+    /// transmittance MUxR at most 262144 texels and texels x steps at most 33554432;
+    /// multiple MU_SxR at most 16384 texels and texels x directions x steps at most
+    /// 33554432; sky-view AZIMUTHx(UP+DOWN) at most 32768 texels and texels x steps at
+    /// most 2097152. At these bounds, with 48 bins, the tables take about 38 s of CPU time
+    /// on a 2-core AMD EPYC (multiple-scattering 32 s, transmittance 3 s, sky-view 3 s per
+    /// sun; reference takes 18 s). The default preset is bins=16, transmittance=256x64,
     /// transmittance-steps=128, multiple=64x16, multiple-directions=64, multiple-steps=20,
     /// sky-view=32x48x16, sky-view-steps=40. Recorded in the extras.
     #[arg(long, value_name = "LIST")]
@@ -293,6 +300,8 @@ pub struct DomeFlags {
 }
 
 /// Subcommands.
+// Parsed once per run; boxing the time-lapse flags would buy nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, clap::Subcommand)]
 pub enum Command {
     /// One dome per time step over a day at a place, plus manifest.json.
@@ -303,6 +312,22 @@ pub enum Command {
     /// written, and the manifest lists them with status below_horizon.
     #[command(after_help = TIMELAPSE_HELP)]
     Timelapse(TimelapseFlags),
+    /// Print a shell completion script for domegen.
+    ///
+    /// bash: `domegen completions bash > ~/.local/share/bash-completion/completions/domegen`;
+    /// zsh: `domegen completions zsh > ~/.zfunc/_domegen`; fish:
+    /// `domegen completions fish > ~/.config/fish/completions/domegen.fish`.
+    Completions {
+        /// The shell to complete in.
+        #[arg(value_enum, value_name = "SHELL")]
+        shell: clap_complete::Shell,
+    },
+    /// Print domegen's manual page (roff): `domegen man > domegen.1`, `man ./domegen.1`.
+    Man {
+        /// The page of a subcommand instead (`domegen man timelapse > domegen-timelapse.1`).
+        #[arg(value_name = "COMMAND", value_parser = ["timelapse"])]
+        command: Option<String>,
+    },
 }
 
 const TIMELAPSE_HELP: &str = "\

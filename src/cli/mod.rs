@@ -59,6 +59,8 @@ pub enum Job {
     Single(Box<Args>),
     /// A sequence.
     Timelapse(Box<TimelapseArgs>),
+    /// Text to print: a completion script or a manual page.
+    Print(String),
 }
 
 /// Why parsing stopped.
@@ -284,12 +286,41 @@ fn model_kind(name: &str) -> ModelKind {
         .unwrap_or_default()
 }
 
+/// The model to build once the run is accepted: its kind and checked conditions.
+#[derive(Debug, Clone, Copy)]
+struct ModelPlan {
+    kind: ModelKind,
+    conditions: Conditions,
+}
+
+impl ModelPlan {
+    /// Builds the model (the physical model's tables): after the memory pre-flight.
+    fn build(self) -> Result<Model, String> {
+        Model::new(self.kind, self.conditions).map_err(|e| usage(&e))
+    }
+
+    /// Adds the physical model's tables to `est`, with `skies` sky-view tables held at
+    /// once (`skies_are` says whose); nothing for the other models.
+    fn add_tables(
+        &self,
+        est: &mut domegen::pipeline::budget::Estimate,
+        skies: u64,
+        skies_are: &str,
+    ) {
+        if self.kind == ModelKind::Physical {
+            let c = &self.conditions;
+            est.add_physical_tables(c.knobs.unwrap_or(c.quality.knobs()), skies, skies_are);
+        }
+    }
+}
+
 /// `default_altitude_m`: the observer's altitude when `--altitude` is not given (0 for
-/// one dome, `--elevation` in a time-lapse).
+/// one dome, `--elevation` in a time-lapse). Everything is checked; the model is built
+/// later ([`ModelPlan::build`]), once the memory pre-flight has accepted the run.
 fn dome_settings(
     raw: &DomeFlags,
     default_altitude_m: f64,
-) -> Result<(Model, DomeSettings), String> {
+) -> Result<(ModelPlan, DomeSettings), String> {
     let texture = raw
         .texture
         .as_deref()
@@ -351,14 +382,20 @@ fn dome_settings(
             None => None,
         },
     };
-    let model = Model::new(model_kind(&raw.model), conditions).map_err(|e| usage(&e))?;
-    Ok((model, settings))
+    let kind = model_kind(&raw.model);
+    Model::check(kind, &conditions).map_err(|e| usage(&e))?;
+    Ok((ModelPlan { kind, conditions }, settings))
 }
 
 fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
-    if let Some(Command::Timelapse(t)) = raw.command {
-        let sub = m.subcommand_matches("timelapse").unwrap_or(m);
-        return validate_timelapse(t, sub).map(|a| Job::Timelapse(Box::new(a)));
+    match raw.command {
+        Some(Command::Timelapse(t)) => {
+            let sub = m.subcommand_matches("timelapse").unwrap_or(m);
+            return validate_timelapse(t, sub).map(|a| Job::Timelapse(Box::new(a)));
+        }
+        Some(Command::Completions { shell }) => return Ok(Job::Print(completions(shell))),
+        Some(Command::Man { command }) => return man_page(command.as_deref()).map(Job::Print),
+        None => {}
     }
     refuse_idle_flags(m, &raw.dome, raw.env.is_some())?;
     if typed(m, "env_width") && raw.env.is_none() {
@@ -414,9 +451,8 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
     }
     let (theta, phi) = parse_sun(&raw.sun)?;
     let (model, settings) = dome_settings(&raw.dome, 0.0)?;
-    let sky = model
-        .sky(sky::sun_from_degrees(theta, phi))
-        .map_err(|e| usage(&e))?;
+    let sun = sky::sun_from_degrees(theta, phi);
+    model.kind.domain().check_sun(sun).map_err(|e| usage(&e))?;
     let terrain = terrain_request(&raw, &settings, phi)?;
     let preview = raw.preview.map(|path| PreviewRequest {
         path,
@@ -481,8 +517,10 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
                 n * b::TERRAIN_BYTES_PER_SAMPLE,
             );
         }
+        model.add_tables(&mut est, 1, "");
     }
     check_memory(&est, memory_limit(&raw.dome.max_memory)?)?;
+    let sky = model.build()?.sky(sun).map_err(|e| usage(&e))?;
     let max_error = raw
         .dome
         .max_error
@@ -542,7 +580,41 @@ pub fn run(job: &Job) -> Result<String, Error> {
     match job {
         Job::Single(args) => run_single(args),
         Job::Timelapse(t) => run_timelapse(t),
+        Job::Print(text) => Ok(text.trim_end().to_string()),
     }
+}
+
+/// The completion script of `shell` for every command and flag.
+fn completions(shell: clap_complete::Shell) -> String {
+    use clap::CommandFactory;
+    let mut cmd = RawArgs::command();
+    let mut out = Vec::new();
+    clap_complete::generate(shell, &mut cmd, "domegen", &mut out);
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// The manual page (roff) of domegen, or of its subcommand `command`.
+fn man_page(command: Option<&str>) -> Result<String, String> {
+    use clap::CommandFactory;
+    let mut cmd = RawArgs::command();
+    cmd.build();
+    let page = match command {
+        // The one subcommand with a page; clap's value parser admits no other.
+        Some(name) => cmd
+            .find_subcommand(name)
+            .cloned()
+            .map(|c| {
+                c.name("domegen-timelapse")
+                    .version(env!("CARGO_PKG_VERSION"))
+            })
+            .ok_or_else(|| format!("domegen has no subcommand {name:?}"))?,
+        None => cmd,
+    };
+    let mut out = Vec::new();
+    clap_mangen::Man::new(page)
+        .render(&mut out)
+        .map_err(|e| format!("writing the manual page: {e}"))?;
+    Ok(String::from_utf8_lossy(&out).into_owned())
 }
 
 fn run_single(args: &Args) -> Result<String, Error> {

@@ -362,6 +362,31 @@ impl Transaction {
         verify: impl FnOnce(&[u8]) -> Result<(), String>,
     ) -> Result<(), Error> {
         let staged = StagedFile::write(target, bytes, false)?;
+        self.check(target, staged, verify)
+    }
+
+    /// [`Transaction::stage`] of bytes the caller has no further use for: they are
+    /// dropped once written, before the read-back, so that a large file (an animated
+    /// dome) is in memory once rather than twice while it is verified.
+    pub fn stage_owned(
+        &mut self,
+        target: &Target,
+        bytes: Vec<u8>,
+        verify: impl FnOnce(&[u8]) -> Result<(), String>,
+    ) -> Result<(), Error> {
+        let staged = StagedFile::write(target, &bytes, false)?;
+        drop(bytes);
+        self.check(target, staged, verify)
+    }
+
+    /// Reads `staged` back, verifies it (syncing it meanwhile in a durable
+    /// transaction) and keeps it for the commit.
+    fn check(
+        &mut self,
+        target: &Target,
+        staged: StagedFile,
+        verify: impl FnOnce(&[u8]) -> Result<(), String>,
+    ) -> Result<(), Error> {
         let check = || -> Result<(), Error> {
             let read = staged.read_back()?;
             verify(&read).map_err(|why| Error::Verification {
@@ -652,8 +677,8 @@ pub const PATH_MAX: usize = 32_767;
 pub const TEMP_RANDOM_LEN: usize = 6;
 
 /// Length of the longest name domegen creates beside an output: its temporary file
-/// `.domegen-XXXXXX.part` (the backups `.domegen-XXXXXX.bak` and the folder lock
-/// `.domegen.lock` are shorter).
+/// `.domegen-XXXXXX.part` (the backups `.domegen-XXXXXX.bak`, the commit journal
+/// `.domegen-XXXXXX.jnl` and the lock files a single dome takes are no longer).
 pub const STAGED_NAME_LEN: usize = TEMP_PREFIX.len() + TEMP_RANDOM_LEN + TEMP_SUFFIX.len();
 
 /// Refuses a path the system would refuse (`ENAMETOOLONG`), so that a long path fails
@@ -720,10 +745,23 @@ mod length_tests {
         );
         assert_eq!(name.len(), STAGED_NAME_LEN, "{name}");
         assert_eq!(STAGED_NAME_LEN, ".domegen-XXXXXX.part".len());
-        std::fs::write(&target.resolved, b"old").unwrap();
-        let backup = backup_of(&target).unwrap();
+        let backup = backup_of(&Target {
+            given: staged.temp.to_path_buf(),
+            resolved: staged.temp.to_path_buf(),
+        })
+        .unwrap();
         assert!(backup.file_name().unwrap().len() <= STAGED_NAME_LEN);
-        assert!(crate::export::lock::LOCK_NAME.len() <= STAGED_NAME_LEN);
+        // The journal and the lock files a single dome creates beside its outputs.
+        let journal =
+            TEMP_PREFIX.len() + TEMP_RANDOM_LEN + crate::export::lock::JOURNAL_SUFFIX.len();
+        assert!(journal <= STAGED_NAME_LEN);
+        for lock in [
+            crate::export::lock::LOCK_NAME,
+            crate::export::lock::DOME_LOCK_NAME,
+            crate::export::lock::COMMIT_LOCK_NAME,
+        ] {
+            assert!(lock.len() <= STAGED_NAME_LEN, "{lock}");
+        }
     }
 
     /// A path of `PATH_MAX - 1` bytes is accepted, one of `PATH_MAX` refused.

@@ -3,7 +3,7 @@
 //! (as root), symlinks, concurrent processes and SIGKILL, and a randomised sweep over
 //! argument vectors.
 
-use crate::common::domegen;
+use crate::common::{domegen, frame_files, is_root, manifest, run_within};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -61,14 +61,6 @@ fn temp_files(dir: &Path) -> Vec<PathBuf> {
         })
         .map(|e| e.path())
         .collect()
-}
-
-fn is_root() -> bool {
-    Command::new("id")
-        .arg("-u")
-        .output()
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
-        .unwrap_or(false)
 }
 
 #[cfg(unix)]
@@ -354,6 +346,109 @@ fn item_6_memory_is_estimated_before_any_work() {
     assert!(help.contains("16,777,216"), "the vertex cap is in --help");
 }
 
+/// The physical model's tables are in the memory estimate: a 512 × 512 transmittance
+/// table over a 100 MiB limit is refused before any work, naming the table and the flag;
+/// under a larger limit the same run is written.
+#[test]
+fn physical_tables_are_in_the_memory_estimate() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let args = |limit| {
+        [
+            "--model",
+            "physical",
+            "--segments",
+            "8",
+            "--knobs",
+            "transmittance=512x512,transmittance-steps=1",
+            "--max-memory",
+            limit,
+            "x.glb",
+        ]
+    };
+    let e = refused(
+        &args("100M"),
+        d,
+        &[
+            "estimated",
+            "transmittance table 512x512",
+            "--max-memory 100M",
+        ],
+    );
+    assert!(
+        e.contains("multiple-scattering table") && e.contains("sky-view table"),
+        "every table is a part: {e}"
+    );
+    assert!(!d.join("x.glb").exists(), "nothing written: {e}");
+    let o = domegen(&args("1G"), d);
+    assert!(o.status.success(), "{}", err(&o));
+    assert!(d.join("x.glb").is_file());
+}
+
+/// `--knobs` whose tables would take too long (or too much memory) to build are refused
+/// before any work: exit 2, naming `--knobs`, the value, the allowed range and the
+/// reason, for one dome and for a time-lapse; nothing is written.
+#[test]
+fn knobs_beyond_the_table_bounds_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for (knobs, value, bound) in [
+        (
+            "sky-view=8192x8192x8192",
+            "sky-view=8192x8192x8192",
+            "32768",
+        ),
+        (
+            "sky-view=4096x4096x4096",
+            "sky-view=4096x4096x4096",
+            "32768",
+        ),
+        (
+            "multiple=8192x8192,multiple-directions=8192,multiple-steps=8192",
+            "multiple=8192x8192",
+            "16384",
+        ),
+        (
+            "transmittance=8192x8192,bins=48",
+            "transmittance=8192x8192",
+            "262144",
+        ),
+    ] {
+        let single = [
+            "--model",
+            "physical",
+            "--knobs",
+            knobs,
+            "--max-memory",
+            "100M",
+            "out.glb",
+        ];
+        let sequence = tl(&["--model", "physical", "--knobs", knobs, "--out-dir", "f"]);
+        for args in [&single[..], &sequence[..]] {
+            let o = run_within(args, d, Duration::from_secs(60));
+            let e = err(&o);
+            assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+            for needle in ["--knobs", value, bound, "2-core"] {
+                assert!(e.contains(needle), "{args:?}: stderr lacks {needle:?}: {e}");
+            }
+            assert!(
+                !e.contains("--max-memory"),
+                "refused for time, not memory: {e}"
+            );
+        }
+    }
+    assert!(
+        std::fs::read_dir(d).unwrap().next().is_none(),
+        "nothing written"
+    );
+    let help = String::from_utf8_lossy(&domegen(&["--help"], d).stdout).into_owned();
+    let flat = help.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        flat.contains("2-core") && flat.contains("32768"),
+        "--help states the bounds and their time: {flat}"
+    );
+}
+
 #[test]
 fn item_7_environment_maps_read_back_at_both_ends_of_the_range() {
     // The largest map (16384 x 8192) is too slow for the suite: its decoder limits are
@@ -433,21 +528,6 @@ fn item_9_a_second_run_into_a_busy_folder_is_refused_with_the_holders_pid() {
     );
     assert_eq!(o.status.code(), Some(2), "{}", err(&o));
     assert!(err(&o).contains(&pid), "names PID {pid}: {}", err(&o));
-}
-
-fn manifest(dir: &Path) -> serde_json::Value {
-    serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap()
-}
-
-fn frame_files(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with("frame-"))
-        .collect();
-    v.sort();
-    v
 }
 
 #[test]
