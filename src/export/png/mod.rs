@@ -1,23 +1,25 @@
 //! 8-bit sRGB PNG images (textures inside `.glb` files, previews): encoding, and the
 //! read-back check of the one write path ([`super::stage`]).
 
+use flate2::{Compress, Compression, FlushCompress, Status};
 use image::RgbImage;
 
 use rayon::prelude::*;
 
-mod deflate;
-
 /// Filtered bytes per independently compressed piece of an image (about 40 rows of a
-/// 4096-wide texture): large enough that each piece's Huffman header (~100 bytes) is
-/// noise, small enough that a large image splits into many pieces for the cores.
+/// 4096-wide texture): large enough that what each piece loses by starting with an empty
+/// window is noise, small enough that a large image splits into many pieces for the
+/// cores.
 const PIECE_BYTES: usize = 512 * 1024;
+
+/// The deflate level of the pieces: 1, zlib-rs's quickest (greedy matches, fixed Huffman
+/// codes). On sky textures level 2 gives 0.6× the bytes and level 6 0.4× but they take
+/// about 1.5× and 7× as long (`examples/texture_pipeline.rs`), and the encode is a large
+/// share of a textured dome's time.
+const LEVEL: u32 = 1;
 
 /// PNG file signature (PNG §5.2).
 const SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1A, b'\n'];
-
-/// zlib header (RFC 1950 §2.2): deflate, 32 KiB window, no dictionary, "fastest"
-/// level; `0x7801` is a multiple of 31 as FCHECK requires.
-const ZLIB_HEADER: [u8; 2] = [0x78, 0x01];
 
 /// Encodes an 8-bit RGB image as PNG (ISO/IEC 15948) with filter type Up (2), whose
 /// rows unfilter about 4× faster than Paeth's in the read-back decode (the per-pixel
@@ -25,10 +27,15 @@ const ZLIB_HEADER: [u8; 2] = [0x78, 0x01];
 /// (measured on sky textures by `examples/texture_pipeline.rs`).
 ///
 /// An image of more than [`PIECE_BYTES`] is compressed in pieces of about that size on
-/// all cores by [`deflate`], each piece its own `IDAT` chunk and the pieces together one
-/// zlib stream; a smaller one, where there is nothing to share out, by the `png` crate's
-/// `fdeflate` coder (fixed Huffman table, runs of zeros), which is about twice as fast
-/// per byte on one core but compresses less.
+/// all cores, as `pigz` does for gzip: each piece is its own `IDAT` chunk and a deflate
+/// stream of its own (`flate2`), every piece but the last ended by a sync flush (an
+/// empty stored block, so the next starts on a byte boundary; RFC 1951 §3.2.4) and the
+/// last by a final block, so the pieces concatenate into one deflate stream; the first
+/// carries the zlib header and the last the Adler-32 of the whole, combined from the
+/// pieces' ([`adler32_concat`]), which together make one zlib stream (RFC 1950). A
+/// smaller image, where there is nothing to share out, is compressed by the `png`
+/// crate's `fdeflate` coder (fixed Huffman table, runs of zeros), which is faster per
+/// byte on one core but compresses less.
 pub fn encode(image: &RgbImage) -> Result<Vec<u8>, image::ImageError> {
     let (w, h) = (image.width() as usize, image.height() as usize);
     let stride = 3 * w;
@@ -47,44 +54,37 @@ pub fn encode(image: &RgbImage) -> Result<Vec<u8>, image::ImageError> {
         )?;
         return Ok(out);
     }
-    let chunks: Vec<Vec<u8>> = (0..pieces)
+    let compressed: Vec<(Vec<u8>, u32, usize)> = (0..pieces)
         .into_par_iter()
-        .map_init(
-            || (Vec::new(), Vec::new()),
-            |(filtered, tokens): &mut (Vec<u8>, Vec<u16>), k| {
-                let rows = k * rows_per_piece..((k + 1) * rows_per_piece).min(h);
-                filtered.clear();
-                for r in rows {
-                    let line = &raw[r * stride..(r + 1) * stride];
-                    if r == 0 {
-                        filtered.push(0);
-                        filtered.extend_from_slice(line);
-                    } else {
-                        let above = &raw[(r - 1) * stride..r * stride];
-                        filtered.push(2);
-                        filtered.extend(line.iter().zip(above).map(|(c, a)| c.wrapping_sub(*a)));
-                    }
+        .map_init(Vec::new, |filtered: &mut Vec<u8>, k| {
+            let rows = k * rows_per_piece..((k + 1) * rows_per_piece).min(h);
+            filtered.clear();
+            for r in rows {
+                let line = &raw[r * stride..(r + 1) * stride];
+                if r == 0 {
+                    filtered.push(0);
+                    filtered.extend_from_slice(line);
+                } else {
+                    let above = &raw[(r - 1) * stride..r * stride];
+                    filtered.push(2);
+                    filtered.extend(line.iter().zip(above).map(|(c, a)| c.wrapping_sub(*a)));
                 }
-                let last = k + 1 == pieces;
-                let mut data = Vec::new();
-                if k == 0 {
-                    data.extend_from_slice(&ZLIB_HEADER);
-                }
-                deflate::compress_piece(filtered, last, tokens, &mut data);
-                let adler = simd_adler32::adler32(&filtered.as_slice());
-                (data, adler, filtered.len())
-            },
-        )
-        .collect::<Vec<_>>()
-        .into_iter()
-        .scan(1u32, |adler, (data, piece_adler, len)| {
-            *adler = deflate::adler32_concat(*adler, piece_adler, len);
-            Some((data, *adler))
+            }
+            let data = deflate_piece(filtered, k == 0, k + 1 == pieces)?;
+            Ok((
+                data,
+                simd_adler32::adler32(&filtered.as_slice()),
+                filtered.len(),
+            ))
         })
-        .collect::<Vec<_>>()
+        .collect::<Result<_, image::ImageError>>()?;
+    let adler = compressed.iter().fold(1, |adler, (_, piece, len)| {
+        adler32_concat(adler, *piece, *len)
+    });
+    let chunks: Vec<Vec<u8>> = compressed
         .into_par_iter()
         .enumerate()
-        .map(|(k, (mut data, adler))| {
+        .map(|(k, (mut data, _, _))| {
             if k + 1 == pieces {
                 data.extend_from_slice(&adler.to_be_bytes());
             }
@@ -104,6 +104,57 @@ pub fn encode(image: &RgbImage) -> Result<Vec<u8>, image::ImageError> {
     }
     out.extend_from_slice(&chunk(b"IEND", &[]));
     Ok(out)
+}
+
+/// One piece of the zlib stream of [`encode`]: `filtered` deflated on its own (no
+/// reference to earlier pieces), with the zlib header if it is the `first` piece, and
+/// ended by a sync flush, or by the final block if it is the `last` (without the
+/// Adler-32 trailer, which covers all pieces).
+fn deflate_piece(filtered: &[u8], first: bool, last: bool) -> Result<Vec<u8>, image::ImageError> {
+    let mut deflate = Compress::new(Compression::new(LEVEL), first);
+    let flush = if last {
+        FlushCompress::Finish
+    } else {
+        FlushCompress::Sync
+    };
+    let mut out = Vec::with_capacity(filtered.len() / 8 + 1024);
+    loop {
+        if out.len() == out.capacity() {
+            out.reserve(out.capacity());
+        }
+        let done = deflate.total_in() as usize;
+        let status = deflate
+            .compress_vec(&filtered[done..], &mut out, flush)
+            .map_err(|e| {
+                image::ImageError::Encoding(image::error::EncodingError::new(
+                    image::ImageFormat::Png.into(),
+                    e,
+                ))
+            })?;
+        // Finished when the final block is out; a flush, when all input is taken and the
+        // output was not filled (zlib's rule: a full output means more is pending).
+        let all_in = deflate.total_in() as usize == filtered.len();
+        match status {
+            Status::StreamEnd => break,
+            _ if !last && all_in && out.len() < out.capacity() => break,
+            _ => {}
+        }
+    }
+    Ok(out)
+}
+
+/// Adler-32 of `a ‖ b` from the checksums of `a` and `b` and the length `n` of `b`
+/// (zlib's `adler32_combine`). RFC 1950 §8.2 defines A = 1 + Σ bytes and B = Σ of the
+/// running A after each byte, both mod 65521; over `a ‖ b` the running A after the i-th
+/// byte of `b` is A(a) − 1 + A_i(b), so A(a ‖ b) = A(a) + A(b) − 1 and
+/// B(a ‖ b) = B(a) + B(b) + n·(A(a) − 1).
+pub fn adler32_concat(a: u32, b: u32, b_len: usize) -> u32 {
+    const M: u64 = 65_521;
+    let (a1, b1) = ((a & 0xFFFF) as u64, (a >> 16) as u64);
+    let (a2, b2) = ((b & 0xFFFF) as u64, (b >> 16) as u64);
+    let sum_a = (a1 + a2 + M - 1) % M;
+    let sum_b = (b1 + b2 + (b_len as u64 % M) * ((a1 + M - 1) % M)) % M;
+    (sum_b << 16 | sum_a) as u32
 }
 
 /// One PNG chunk (PNG §5.3): length, type, data, CRC-32 of type and data.
@@ -189,7 +240,7 @@ pub fn first_difference(a: &[u8], b: &[u8]) -> Option<usize> {
 
 #[cfg(test)]
 mod tests {
-    use super::{encode, first_difference, verify};
+    use super::{adler32_concat, encode, first_difference, verify};
     use image::RgbImage;
 
     /// Images that exercise every path of the encoder: one pixel, widths that are not
@@ -254,6 +305,98 @@ mod tests {
                 "flipped byte {at} of {}",
                 png.len()
             );
+        }
+    }
+
+    #[test]
+    fn a_multi_piece_image_is_one_zlib_stream_and_decodes_exactly() {
+        // A 4096 × 300 sky-like gradient with a little noise: 8 pieces of 42 rows.
+        let mut state = 0x2545_F491u32;
+        let img = RgbImage::from_fn(4096, 300, |x, y| {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            let n = (state % 3) as u8;
+            image::Rgb([
+                (40 + y / 3) as u8 + n,
+                (90 + y / 4 + x / 200) as u8,
+                (250 - y / 2) as u8 - n,
+            ])
+        });
+        let png = encode(&img).unwrap();
+
+        // The png crate (fdeflate's inflater) decodes it byte for byte.
+        let mut reader = png::Decoder::new(std::io::Cursor::new(&png))
+            .read_info()
+            .unwrap();
+        let mut decoded = vec![0; reader.output_buffer_size().unwrap()];
+        let frame = reader.next_frame(&mut decoded).unwrap();
+        assert_eq!((frame.width, frame.height), img.dimensions());
+        assert_eq!(
+            (frame.color_type, frame.bit_depth),
+            (png::ColorType::Rgb, png::BitDepth::Eight)
+        );
+        assert!(decoded == *img.as_raw(), "pixels differ");
+
+        // The IDAT chunks, concatenated, are one zlib stream (zlib-rs's inflater checks
+        // the header and the Adler-32 trailer) of exactly the filtered rows.
+        let mut idat = Vec::new();
+        let mut pieces = 0;
+        let mut at = 8;
+        while at < png.len() {
+            let len = u32::from_be_bytes(png[at..at + 4].try_into().unwrap()) as usize;
+            if &png[at + 4..at + 8] == b"IDAT" {
+                idat.extend_from_slice(&png[at + 8..at + 8 + len]);
+                pieces += 1;
+            }
+            at += len + 12;
+        }
+        assert_eq!(at, png.len());
+        let stride = 3 * 4096 + 1;
+        assert_eq!(pieces, 300usize.div_ceil(super::PIECE_BYTES / stride));
+        assert!(pieces > 1);
+        let mut inflater = flate2::read::ZlibDecoder::new(idat.as_slice());
+        let mut filtered = Vec::new();
+        std::io::Read::read_to_end(&mut inflater, &mut filtered).unwrap();
+        assert_eq!(
+            inflater.total_in() as usize,
+            idat.len(),
+            "bytes after the stream"
+        );
+        assert_eq!(filtered.len(), 300 * stride);
+        let trailer = u32::from_be_bytes(idat[idat.len() - 4..].try_into().unwrap());
+        assert_eq!(trailer, simd_adler32::adler32(&filtered.as_slice()));
+        let raw = img.as_raw();
+        for (y, row) in filtered.chunks_exact(stride).enumerate() {
+            let line = &raw[y * (stride - 1)..(y + 1) * (stride - 1)];
+            if y == 0 {
+                assert_eq!((row[0], &row[1..]), (0, line));
+            } else {
+                let above = &raw[(y - 1) * (stride - 1)..y * (stride - 1)];
+                assert_eq!(row[0], 2, "row {y}: filter Up");
+                assert!(
+                    row[1..]
+                        .iter()
+                        .zip(line.iter().zip(above))
+                        .all(|(f, (c, a))| *f == c.wrapping_sub(*a)),
+                    "row {y}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn adler_of_a_concatenation() {
+        let data: Vec<u8> = (0..100_000u32).map(|i| (i * 31 % 253) as u8).collect();
+        let whole = simd_adler32::adler32(&data.as_slice());
+        for cut in [0usize, 1, 5551, 5552, 70_000, 100_000] {
+            let (a, b) = data.split_at(cut);
+            let joined = adler32_concat(
+                simd_adler32::adler32(&a),
+                simd_adler32::adler32(&b),
+                b.len(),
+            );
+            assert_eq!(joined, whole, "cut at {cut}");
         }
     }
 
