@@ -35,7 +35,8 @@ const SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1A, b'\n'];
 /// pieces' ([`adler32_concat`]), which together make one zlib stream (RFC 1950). A
 /// smaller image, where there is nothing to share out, is compressed by the `png`
 /// crate's `fdeflate` coder (fixed Huffman table, runs of zeros), which is faster per
-/// byte on one core but compresses less.
+/// byte on one core (and on sky textures a little smaller than level [`LEVEL`]) but
+/// writes one zlib stream that cannot be split.
 pub fn encode(image: &RgbImage) -> Result<Vec<u8>, image::ImageError> {
     let (w, h) = (image.width() as usize, image.height() as usize);
     let stride = 3 * w;
@@ -122,25 +123,30 @@ fn deflate_piece(filtered: &[u8], first: bool, last: bool) -> Result<Vec<u8>, im
         if out.len() == out.capacity() {
             out.reserve(out.capacity());
         }
-        let done = deflate.total_in() as usize;
+        let (done, written) = (deflate.total_in() as usize, out.len());
         let status = deflate
             .compress_vec(&filtered[done..], &mut out, flush)
-            .map_err(|e| {
-                image::ImageError::Encoding(image::error::EncodingError::new(
-                    image::ImageFormat::Png.into(),
-                    e,
-                ))
-            })?;
+            .map_err(encoding_error)?;
         // Finished when the final block is out; a flush, when all input is taken and the
-        // output was not filled (zlib's rule: a full output means more is pending).
+        // output was not filled (zlib's rule: a full output means more is pending) or the
+        // call had nothing more to write.
         let all_in = deflate.total_in() as usize == filtered.len();
+        let progress = deflate.total_in() as usize != done || out.len() != written;
         match status {
             Status::StreamEnd => break,
-            _ if !last && all_in && out.len() < out.capacity() => break,
+            _ if !last && all_in && (out.len() < out.capacity() || !progress) => break,
+            _ if !progress => return Err(encoding_error("deflate made no progress")),
             _ => {}
         }
     }
     Ok(out)
+}
+
+fn encoding_error(e: impl Into<Box<dyn std::error::Error + Send + Sync>>) -> image::ImageError {
+    image::ImageError::Encoding(image::error::EncodingError::new(
+        image::ImageFormat::Png.into(),
+        e,
+    ))
 }
 
 /// Adler-32 of `a ‖ b` from the checksums of `a` and `b` and the length `n` of `b`
