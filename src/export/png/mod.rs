@@ -14,7 +14,7 @@ const PIECE_BYTES: usize = 512 * 1024;
 
 /// The deflate level of the pieces: 1, zlib-rs's quickest (greedy matches, fixed Huffman
 /// codes). On sky textures level 2 gives 0.6× the bytes and level 6 0.4× but they take
-/// about 1.5× and 7× as long (`examples/texture_pipeline.rs`), and the encode is a large
+/// 1.5–1.9× and 5–8× as long (`examples/texture_pipeline.rs`), and the encode is a large
 /// share of a textured dome's time.
 const LEVEL: u32 = 1;
 
