@@ -12,11 +12,15 @@ use rayon::prelude::*;
 /// cores.
 const PIECE_BYTES: usize = 512 * 1024;
 
-/// The deflate level of the pieces: 1, zlib-rs's quickest (greedy matches, fixed Huffman
-/// codes). On sky textures level 2 gives 0.6× the bytes and level 6 0.4× but they take
-/// 1.5–1.9× and 5–8× as long (`examples/texture_pipeline.rs`), and the encode is a large
-/// share of a textured dome's time.
-const LEVEL: u32 = 1;
+/// The deflate level of the pieces: 2, the smallest output with which a 4096 × 2048
+/// textured dome stays within 10 % of the time of a reference build whose own
+/// dynamic-Huffman coder writes that texture in 606 417 B. The command
+/// `domegen --segments 64 --sun 30,90 --texture 4096x2048 sky.glb`, 31 runs alternating
+/// with the reference build on 2 shared AMD EPYC cores, median time relative to it and
+/// texture size: level 1 0.99× (1 381 488 B), level 2 1.07× (820 641 B), level 3 1.28×
+/// (774 555 B); level 6 (584 233 B) takes 2×. Images of one piece (time-lapse
+/// textures) do not use it.
+const LEVEL: u32 = 2;
 
 /// PNG file signature (PNG §5.2).
 const SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1A, b'\n'];
@@ -35,7 +39,7 @@ const SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1A, b'\n'];
 /// pieces' ([`adler32_concat`]), which together make one zlib stream (RFC 1950). A
 /// smaller image, where there is nothing to share out, is compressed by the `png`
 /// crate's `fdeflate` coder (fixed Huffman table, runs of zeros), which is faster per
-/// byte on one core (and on sky textures a little smaller than level [`LEVEL`]) but
+/// byte on one core (on sky textures between levels 1 and 2 in size) but
 /// writes one zlib stream that cannot be split.
 pub fn encode(image: &RgbImage) -> Result<Vec<u8>, image::ImageError> {
     let (w, h) = (image.width() as usize, image.height() as usize);
