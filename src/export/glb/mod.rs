@@ -18,8 +18,11 @@
 //!   `COLOR_0`.
 
 pub mod animated;
+mod container;
 pub mod sun;
 mod verify;
+
+pub use container::{glb_container, glb_container_owned};
 
 pub use verify::{check_winding, verify};
 
@@ -568,49 +571,4 @@ fn material(
         extensions: Some(extensions),
         extras: Default::default(),
     }
-}
-
-/// Packs a JSON chunk (padded with spaces) and a BIN chunk (padded with zeros) into a
-/// GLB container (glTF 2.0 §4.4).
-pub fn glb_container(json_chunk: &[u8], bin_chunk: &[u8]) -> Vec<u8> {
-    let mut out = glb_prefix(json_chunk, bin_chunk.len());
-    out.reserve(bin_chunk.len() + 3);
-    out.extend(bin_chunk);
-    out.extend(std::iter::repeat_n(0u8, pad4(bin_chunk.len())));
-    out
-}
-
-/// [`glb_container`] in the BIN chunk's own buffer: the header and JSON chunk are put
-/// in front of it in place, so that a large chunk is not held twice.
-pub fn glb_container_owned(json_chunk: &[u8], mut bin_chunk: Vec<u8>) -> Vec<u8> {
-    let prefix = glb_prefix(json_chunk, bin_chunk.len());
-    let len = bin_chunk.len();
-    bin_chunk.resize(len + pad4(len) + prefix.len(), 0);
-    bin_chunk.copy_within(..len, prefix.len());
-    bin_chunk[..prefix.len()].copy_from_slice(&prefix);
-    bin_chunk
-}
-
-/// Zeros (or spaces) that pad `len` bytes to a multiple of 4.
-fn pad4(len: usize) -> usize {
-    (4 - len % 4) % 4
-}
-
-/// A GLB's header, JSON chunk and BIN chunk header, for a BIN chunk of `bin_len`
-/// bytes before padding.
-fn glb_prefix(json_chunk: &[u8], bin_len: usize) -> Vec<u8> {
-    let json_len = json_chunk.len() + pad4(json_chunk.len());
-    let bin_len = bin_len + pad4(bin_len);
-    let total = 12 + 8 + json_len + 8 + bin_len;
-    let mut out = Vec::with_capacity(12 + 8 + json_len + 8);
-    out.extend(b"glTF");
-    out.extend(2u32.to_le_bytes());
-    out.extend((total as u32).to_le_bytes());
-    out.extend((json_len as u32).to_le_bytes());
-    out.extend(0x4E4F_534Au32.to_le_bytes()); // "JSON"
-    out.extend(json_chunk);
-    out.extend(std::iter::repeat_n(b' ', pad4(json_chunk.len())));
-    out.extend((bin_len as u32).to_le_bytes());
-    out.extend(0x004E_4942u32.to_le_bytes()); // "BIN\0"
-    out
 }

@@ -14,15 +14,16 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
         .collect()
 }
 
-/// The BIN chunk of a GLB (the bytes after the JSON chunk's 8-byte header), if any.
+/// The BIN chunk of a GLB as `gltf::binary::Glb` reads it, if any.
 pub fn bin_chunk(glb: &[u8]) -> Option<&[u8]> {
-    let u32_at = |i: usize| -> Option<usize> {
-        Some(u32::from_le_bytes(glb.get(i..i + 4)?.try_into().ok()?) as usize)
-    };
-    let json_len = u32_at(12)?;
-    let bin_at = 20usize.checked_add(json_len)?;
-    let bin_len = u32_at(bin_at)?;
-    glb.get(bin_at + 8..bin_at.checked_add(8 + bin_len)?)
+    // `Glb::from_slice` takes the header's length less 12 without checking it.
+    if u32::from_le_bytes(glb.get(8..12)?.try_into().ok()?) < 12 {
+        return None;
+    }
+    match gltf::binary::Glb::from_slice(glb).ok()?.bin? {
+        std::borrow::Cow::Borrowed(bin) => Some(bin),
+        std::borrow::Cow::Owned(_) => None,
+    }
 }
 
 /// The key of a frame's mesh extras holding the SHA-256 of its own BIN chunk, so a
