@@ -27,7 +27,10 @@
 //! JSON chunk and their accessors through that document.
 //!
 
+mod read_back;
+
 use super::*;
+pub use read_back::verify_animated;
 
 /// How the morph targets' `COLOR_0` displacements are stored (glTF 2.0 §3.7.2.2 allows
 /// float and normalized signed byte or short).
@@ -188,7 +191,6 @@ fn check_shape(content: &AnimatedContent<'_>) -> Result<(), String> {
 
 /// Encodes the animated dome. One keyframe gives a plain dome: no targets, no animation.
 pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String> {
-    use json::accessor::{ComponentType as C, Type as T};
     check_shape(content)?;
     let mut built = build(&content.base)?;
     let k = content.keyframes.len();
@@ -196,6 +198,32 @@ pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String>
         let json_text = json::serialize::to_string(&built.finish()).map_err(|e| e.to_string())?;
         return Ok(glb_container(json_text.as_bytes(), &built.bin.data));
     }
+    let (targets, zero_positions) = push_morph_targets(&mut built, content);
+    let (input, pointer_outputs) = push_animation(&mut built, content)?;
+    let mut value = json::serialize::to_value(built.finish()).map_err(|e| e.to_string())?;
+    add_targets_and_pointers(
+        &mut value,
+        k,
+        &targets,
+        zero_positions,
+        input,
+        &pointer_outputs,
+    )?;
+    let json_text = serde_json::to_string(&value).map_err(|e| e.to_string())?;
+    Ok(glb_container_owned(json_text.as_bytes(), built.bin.data))
+}
+
+/// The accessors of the morph targets' `COLOR_0` displacements, one per keyframe after
+/// the first, and the accessor of zero `POSITION` displacements they share.
+fn push_morph_targets(
+    built: &mut Built,
+    content: &AnimatedContent<'_>,
+) -> (
+    Vec<json::Index<json::Accessor>>,
+    json::Index<json::Accessor>,
+) {
+    use json::accessor::{ComponentType as C, Type as T};
+    let k = content.keyframes.len();
     let n = content.base.mesh.vertex_count();
     let mut targets = Vec::with_capacity(k - 1);
     for key in 1..k {
@@ -232,6 +260,25 @@ pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String>
     let mut zero = accessor(view, n, C::F32, T::Vec3, false, Some(([0.0; 3], [0.0; 3])));
     zero.name = Some("zero_position_displacements".into());
     let zero_positions = built.accessor(zero);
+    (targets, zero_positions)
+}
+
+/// The animation `day`: the LINEAR morph-weights channel on the dome node and, with a
+/// sun, the rotation channel on the `sun` node. Returns the accessor of the keyframe
+/// times and those of the sun's intensities and colours, which the
+/// `KHR_animation_pointer` channels take ([`add_targets_and_pointers`]).
+fn push_animation(
+    built: &mut Built,
+    content: &AnimatedContent<'_>,
+) -> Result<
+    (
+        json::Index<json::Accessor>,
+        Vec<json::Index<json::Accessor>>,
+    ),
+    String,
+> {
+    use json::accessor::{ComponentType as C, Type as T};
+    let k = content.keyframes.len();
     // Animation data: views without a target (glTF 2.0 §3.6.2.3).
     let scalar = |built: &mut Built, values: &[f32], bounds: bool| {
         let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
@@ -244,8 +291,8 @@ pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String>
         }
         built.accessor(a)
     };
-    let input = scalar(&mut built, content.times_s, true);
-    let output = scalar(&mut built, &weights(k), false);
+    let input = scalar(built, content.times_s, true);
+    let output = scalar(built, &weights(k), false);
     let sampler = |output| json::animation::Sampler {
         extensions: None,
         extras: Default::default(),
@@ -273,9 +320,9 @@ pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String>
             let view = built.bin.push(&bytes, None, None);
             built.accessor(accessor(view, k, C::F32, ty, false, None))
         };
-        let out = vector(&mut built, sun.rotations.concat(), T::Vec4);
-        pointer_outputs.push(vector(&mut built, sun.intensities_lux.to_vec(), T::Scalar));
-        pointer_outputs.push(vector(&mut built, sun.colours.concat(), T::Vec3));
+        let out = vector(built, sun.rotations.concat(), T::Vec4);
+        pointer_outputs.push(vector(built, sun.intensities_lux.to_vec(), T::Scalar));
+        pointer_outputs.push(vector(built, sun.colours.concat(), T::Vec3));
         samplers.push(sampler(out));
         let sun = built
             .root
@@ -292,7 +339,20 @@ pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String>
         name: Some(ANIMATION_NAME.into()),
         samplers,
     });
-    let mut value = json::serialize::to_value(built.finish()).map_err(|e| e.to_string())?;
+    Ok((input, pointer_outputs))
+}
+
+/// Writes into the serialised document what `gltf-json` 1.4 cannot hold: the dome's
+/// default weights and morph targets (`POSITION` and `COLOR_0`), and the
+/// `KHR_animation_pointer` samplers and channels of the sun's intensity and colour.
+fn add_targets_and_pointers(
+    value: &mut serde_json::Value,
+    k: usize,
+    targets: &[json::Index<json::Accessor>],
+    zero_positions: json::Index<json::Accessor>,
+    input: json::Index<json::Accessor>,
+    pointer_outputs: &[json::Index<json::Accessor>],
+) -> Result<(), String> {
     let mesh = &mut value["meshes"][0];
     mesh["weights"] = serde_json::Value::from(vec![0.0f32; k - 1]);
     mesh["primitives"][0]["targets"] = targets
@@ -301,7 +361,7 @@ pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String>
         .collect();
     if !pointer_outputs.is_empty() {
         let anim = &mut value["animations"][0];
-        for (pointer, output) in LIGHT_POINTERS.iter().zip(&pointer_outputs) {
+        for (pointer, output) in LIGHT_POINTERS.iter().zip(pointer_outputs) {
             let samplers = anim["samplers"].as_array_mut().ok_or("no samplers")?;
             samplers.push(serde_json::json!({
                 "input": input.value(), "output": output.value(), "interpolation": "LINEAR"
@@ -322,258 +382,6 @@ pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String>
             .as_array_mut()
             .ok_or("no extensionsUsed")?
             .push(ANIMATION_POINTER.into());
-    }
-    let json_text = serde_json::to_string(&value).map_err(|e| e.to_string())?;
-    Ok(glb_container_owned(json_text.as_bytes(), built.bin.data))
-}
-
-/// Reads an animated dome back and checks that it holds exactly `content`: the base
-/// dome as [`verify`] does, each target's stored `COLOR_0` displacement (exact, in its
-/// encoding), the mesh's default weights, and the animation: its name, LINEAR
-/// samplers, the shared strictly increasing input times, the weights (keyframes ×
-/// targets values, one-hot) and the sun's rotations.
-pub fn verify_animated(bytes: &[u8], content: &AnimatedContent<'_>) -> Result<(), String> {
-    check_shape(content)?;
-    let glb = gltf::binary::Glb::from_slice(bytes).map_err(|e| format!("gltf import: {e}"))?;
-    let value: serde_json::Value = serde_json::from_slice(&glb.json).map_err(|e| e.to_string())?;
-    let pointers = pointer_channels(&value);
-    // The BIN chunk is read where it lies in `bytes` (no copy: it holds every target);
-    // the `gltf` crate reads the JSON without the pointer channels.
-    let root: json::Root = match pointers.is_empty() {
-        true => serde_json::from_value(value.clone()),
-        false => serde_json::from_value(without_pointer_channels(&value)?),
-    }
-    .map_err(|e| format!("gltf import: {e}"))?;
-    let (doc, buffers) = verify::read_glb(root, glb.bin)?;
-    verify::verify_document(&doc, &buffers, &content.base)?;
-    let k = content.keyframes.len();
-    let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).copied();
-    let gmesh = doc.meshes().next().ok_or("no mesh")?;
-    if k == 1 {
-        if doc.animations().count() != 0 || gmesh.weights().is_some() {
-            return Err("a single keyframe must give a plain dome".into());
-        }
-        return Ok(());
-    }
-    let targets = k - 1;
-    if gmesh.weights() != Some(&vec![0.0f32; targets][..]) {
-        return Err(format!(
-            "the mesh's default weights are not {targets} zeros"
-        ));
-    }
-    // The targets' COLOR_0 from the JSON chunk: gltf-json's typed root drops them.
-    let listed = value["meshes"][0]["primitives"][0]["targets"]
-        .as_array()
-        .ok_or("the dome has no morph targets")?;
-    if listed.len() != targets {
-        return Err(format!(
-            "{} morph targets, expected {targets}",
-            listed.len()
-        ));
-    }
-    let tolerance = content.morph_encoding.max_error();
-    for (t, target) in listed.iter().enumerate() {
-        let index = target["COLOR_0"]
-            .as_u64()
-            .ok_or_else(|| format!("target {t} has no COLOR_0"))?;
-        if target.as_object().map(|o| o.len()) != Some(2) {
-            return Err(format!("target {t} holds more than POSITION and COLOR_0"));
-        }
-        let zero = target["POSITION"]
-            .as_u64()
-            .and_then(|i| doc.accessors().nth(i as usize))
-            .ok_or_else(|| format!("target {t} has no POSITION"))?;
-        let zero_json = &value["accessors"][zero.index()];
-        let zeros = gltf::accessor::Iter::<[f32; 3]>::new(zero.clone(), data)
-            .ok_or("unreadable POSITION displacement")?;
-        if zero.count() != content.base.mesh.vertex_count()
-            || zeros.into_iter().any(|p| p != [0.0; 3])
-            || zero_json["min"] != serde_json::json!([0.0, 0.0, 0.0])
-            || zero_json["max"] != serde_json::json!([0.0, 0.0, 0.0])
-        {
-            return Err(format!(
-                "target {t}: POSITION is not one zero displacement per vertex"
-            ));
-        }
-        let a = doc
-            .accessors()
-            .nth(index as usize)
-            .ok_or_else(|| format!("target {t}: accessor {index} missing"))?;
-        let want = displacements(content, t + 1);
-        let read: Vec<[f32; 3]> = match (content.morph_encoding, a.data_type(), a.normalized()) {
-            (MorphEncoding::Float, gltf::accessor::DataType::F32, false) => {
-                gltf::accessor::Iter::<[f32; 3]>::new(a, data)
-                    .ok_or("unreadable target")?
-                    .collect()
-            }
-            (MorphEncoding::Snorm16, gltf::accessor::DataType::I16, true) => {
-                let codes =
-                    gltf::accessor::Iter::<[i16; 3]>::new(a, data).ok_or("unreadable target")?;
-                let exact = codes
-                    .clone()
-                    .eq(want.iter().map(|d| d.map(MorphEncoding::snorm16)));
-                if !exact {
-                    return Err(format!("target {t}: snorm16 codes differ"));
-                }
-                codes.map(|c| c.map(MorphEncoding::from_snorm16)).collect()
-            }
-            other => return Err(format!("target {t}: accessor is {other:?}")),
-        };
-        if read.len() != want.len() {
-            return Err(format!("target {t}: {} displacements", read.len()));
-        }
-        for (v, (r, w)) in read.iter().zip(&want).enumerate() {
-            if (0..3).any(|c| (r[c] - w[c]).abs() > tolerance) {
-                return Err(format!(
-                    "target {t}, vertex {v}: displacement {r:?} read, {w:?} meant"
-                ));
-            }
-        }
-    }
-    let anims: Vec<_> = doc.animations().collect();
-    if anims.len() != 1 || anims[0].name() != Some(ANIMATION_NAME) {
-        return Err(format!("expected one animation named {ANIMATION_NAME}"));
-    }
-    let want_channels = 1 + content.sun.is_some() as usize;
-    if anims[0].channels().count() != want_channels {
-        return Err(format!("expected {want_channels} animation channel(s)"));
-    }
-    for channel in anims[0].channels() {
-        let sampler = channel.sampler();
-        if sampler.interpolation() != gltf::animation::Interpolation::Linear {
-            return Err("an animation sampler is not LINEAR".into());
-        }
-        let reader = channel.reader(data);
-        let times: Vec<f32> = reader.read_inputs().ok_or("no sampler input")?.collect();
-        if times != content.times_s {
-            return Err("the sampler's times differ from the keyframes'".into());
-        }
-        if !times.windows(2).all(|w| w[0] < w[1]) {
-            return Err("the sampler's times are not strictly increasing".into());
-        }
-        let node = channel.target().node();
-        match (
-            reader.read_outputs().ok_or("no sampler output")?,
-            node.name(),
-        ) {
-            (gltf::animation::util::ReadOutputs::MorphTargetWeights(w), Some("sky_dome")) => {
-                let w: Vec<f32> = w.into_f32().collect();
-                if w.len() != k * targets || w != weights(k) {
-                    return Err(format!(
-                        "weights: {} values, expected {} one-hot",
-                        w.len(),
-                        k * targets
-                    ));
-                }
-            }
-            (gltf::animation::util::ReadOutputs::Rotations(r), Some("sun")) => {
-                let r: Vec<[f32; 4]> = r.into_f32().collect();
-                if Some(&r[..]) != content.sun.map(|s| s.rotations) {
-                    return Err("the sun's rotations differ".into());
-                }
-            }
-            (_, name) => return Err(format!("an unexpected channel on node {name:?}")),
-        }
-    }
-    verify_pointer_channels(&value, &pointers, &doc, &buffers, content)
-}
-
-/// The `KHR_animation_pointer` channels of animation 0: (channel index, pointer).
-fn pointer_channels(value: &serde_json::Value) -> Vec<(usize, String)> {
-    value["animations"][0]["channels"]
-        .as_array()
-        .map(|channels| {
-            channels
-                .iter()
-                .enumerate()
-                .filter(|(_, c)| c["target"]["path"] == "pointer")
-                .map(|(i, c)| {
-                    let p = &c["target"]["extensions"][ANIMATION_POINTER]["pointer"];
-                    (i, p.as_str().unwrap_or_default().to_string())
-                })
-                .collect()
-        })
-        .unwrap_or_default()
-}
-
-/// The JSON with the pointer channels (and their samplers, which are last) taken out,
-/// for the `gltf` crate, which does not know the extension.
-fn without_pointer_channels(value: &serde_json::Value) -> Result<serde_json::Value, String> {
-    let mut v = value.clone();
-    let anim = &mut v["animations"][0];
-    let channels = anim["channels"].as_array_mut().ok_or("no channels")?;
-    channels.retain(|c| c["target"]["path"] != "pointer");
-    let keep = channels.len();
-    anim["samplers"]
-        .as_array_mut()
-        .ok_or("no samplers")?
-        .truncate(keep);
-    if let Some(used) = v["extensionsUsed"].as_array_mut() {
-        used.retain(|e| e != ANIMATION_POINTER);
-    }
-    Ok(v)
-}
-
-/// Checks the sun light's pointer channels: intensity then colour, LINEAR, the keyframe
-/// times as input, and the intensities and colours meant, exactly.
-fn verify_pointer_channels(
-    value: &serde_json::Value,
-    pointers: &[(usize, String)],
-    doc: &gltf::Document,
-    buffers: &[&[u8]],
-    content: &AnimatedContent<'_>,
-) -> Result<(), String> {
-    let Some(sun) = content.sun else {
-        return match pointers.is_empty() {
-            true => Ok(()),
-            false => Err("pointer channels without a sun light".into()),
-        };
-    };
-    let names: Vec<&str> = pointers.iter().map(|(_, p)| p.as_str()).collect();
-    if names != LIGHT_POINTERS {
-        return Err(format!("the light's pointer channels are {names:?}"));
-    }
-    if !value["extensionsUsed"]
-        .as_array()
-        .is_some_and(|u| u.iter().any(|e| e == ANIMATION_POINTER))
-    {
-        return Err(format!("{ANIMATION_POINTER} is not in extensionsUsed"));
-    }
-    let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).copied();
-    let anim = &value["animations"][0];
-    let read = |index: &serde_json::Value| -> Result<Vec<f32>, String> {
-        let a = index
-            .as_u64()
-            .and_then(|i| doc.accessors().nth(i as usize))
-            .ok_or("a pointer sampler's accessor is missing")?;
-        if a.data_type() != gltf::accessor::DataType::F32 {
-            return Err("a pointer sampler's accessor is not float".into());
-        }
-        Ok(match a.dimensions() {
-            gltf::accessor::Dimensions::Scalar => gltf::accessor::Iter::<f32>::new(a, data)
-                .ok_or("unreadable accessor")?
-                .collect(),
-            gltf::accessor::Dimensions::Vec3 => gltf::accessor::Iter::<[f32; 3]>::new(a, data)
-                .ok_or("unreadable accessor")?
-                .flatten()
-                .collect(),
-            d => return Err(format!("a pointer sampler's accessor is {d:?}")),
-        })
-    };
-    let wants = [sun.intensities_lux.to_vec(), sun.colours.concat()];
-    for ((channel, pointer), want) in pointers.iter().zip(wants) {
-        let s = &anim["samplers"][anim["channels"][*channel]["sampler"]
-            .as_u64()
-            .ok_or("a pointer channel has no sampler")? as usize];
-        if s["interpolation"] != "LINEAR" {
-            return Err(format!("{pointer}: not LINEAR"));
-        }
-        if read(&s["input"])? != content.times_s {
-            return Err(format!("{pointer}: the times differ from the keyframes'"));
-        }
-        if read(&s["output"])? != want {
-            return Err(format!("{pointer}: the values differ from those meant"));
-        }
     }
     Ok(())
 }

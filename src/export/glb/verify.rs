@@ -64,8 +64,38 @@ pub(super) fn verify_document(
     buffers: &[&[u8]],
     content: &DomeContent<'_>,
 ) -> Result<(), String> {
-    let mesh = content.mesh;
-    let n = mesh.vertex_count();
+    verify_nodes(doc, buffers, content)?;
+    let gmesh = doc.meshes().next().expect("one mesh");
+    let extras: serde_json::Value = gmesh
+        .extras()
+        .as_ref()
+        .map(|raw| serde_json::from_str(raw.get()))
+        .transpose()
+        .map_err(|e| format!("mesh extras: {e}"))?
+        .ok_or("mesh has no extras")?;
+    if extras != serde_json::Value::Object(content.extras.clone()) {
+        return Err("mesh extras differ from the provenance written".into());
+    }
+    let prims: Vec<_> = gmesh.primitives().collect();
+    if prims.len() != 1 || prims[0].mode() != gltf::mesh::Mode::Triangles {
+        return Err("expected one triangle primitive".into());
+    }
+    let prim = &prims[0];
+    verify_dome_geometry(prim, buffers, content.mesh)?;
+    match (&content.texture, content.colours) {
+        (Some(tex), _) => verify_texture(prim, buffers, content.mesh, tex),
+        (None, Some(colours)) => verify_colours(prim, buffers, content, colours),
+        (None, None) => Err("nothing to verify the colours against".into()),
+    }
+}
+
+/// The scene's nodes and meshes: as many as `content` has, mesh nodes without a
+/// transform, the sun's light (or none), and the terrain and sun disc meshes.
+fn verify_nodes(
+    doc: &gltf::Document,
+    buffers: &[&[u8]],
+    content: &DomeContent<'_>,
+) -> Result<(), String> {
     let want_meshes = 1 + content.terrain.is_some() as usize + content.sun_disc.is_some() as usize;
     let want_nodes = want_meshes + content.sun_light.is_some() as usize;
     if doc.scenes().count() != 1
@@ -94,24 +124,18 @@ pub(super) fn verify_document(
     if let Some(d) = &content.sun_disc {
         verify_coloured_mesh(doc, buffers, "sun_disc", d, Facing::Centre)?;
     }
-    let gmesh = doc.meshes().next().expect("one mesh");
-    let extras: serde_json::Value = gmesh
-        .extras()
-        .as_ref()
-        .map(|raw| serde_json::from_str(raw.get()))
-        .transpose()
-        .map_err(|e| format!("mesh extras: {e}"))?
-        .ok_or("mesh has no extras")?;
-    if extras != serde_json::Value::Object(content.extras.clone()) {
-        return Err("mesh extras differ from the provenance written".into());
-    }
-    let prims: Vec<_> = gmesh.primitives().collect();
-    if prims.len() != 1 || prims[0].mode() != gltf::mesh::Mode::Triangles {
-        return Err("expected one triangle primitive".into());
-    }
-    let prim = &prims[0];
-    let reader = prim.reader(|b| buffers.get(b.index()).copied());
+    Ok(())
+}
 
+/// The dome primitive's `POSITION` (values and exact bounds), `NORMAL` and indices
+/// (type, values, range and winding) against `mesh`.
+fn verify_dome_geometry(
+    prim: &gltf::Primitive<'_>,
+    buffers: &[&[u8]],
+    mesh: &DomeMesh,
+) -> Result<(), String> {
+    let n = mesh.vertex_count();
+    let reader = prim.reader(|b| buffers.get(b.index()).copied());
     let positions: Vec<[f32; 3]> = reader.read_positions().ok_or("no POSITION")?.collect();
     if positions != mesh.positions {
         return Err(format!(
@@ -167,92 +191,108 @@ pub(super) fn verify_document(
     }
     check_winding(&positions, &indices)?;
 
-    match (&content.texture, content.colours) {
-        (Some(tex), _) => {
-            if reader.read_colors(0).is_some() {
-                return Err(
-                    "a textured dome must not carry COLOR_0 (it would multiply the texture)".into(),
-                );
+    Ok(())
+}
+
+/// A textured dome: no `COLOR_0`, `TEXCOORD_0` as `mesh` has it, the material (unlit
+/// for an LDR texture; for an HDR one black with the texture as emission at its
+/// strength), and the embedded PNG decoding to exactly the texture's pixels.
+fn verify_texture(
+    prim: &gltf::Primitive<'_>,
+    buffers: &[&[u8]],
+    mesh: &DomeMesh,
+    tex: &TextureContent<'_>,
+) -> Result<(), String> {
+    let reader = prim.reader(|b| buffers.get(b.index()).copied());
+    if reader.read_colors(0).is_some() {
+        return Err(
+            "a textured dome must not carry COLOR_0 (it would multiply the texture)".into(),
+        );
+    }
+    let uv: Vec<[f32; 2]> = reader
+        .read_tex_coords(0)
+        .ok_or("no TEXCOORD_0")?
+        .into_f32()
+        .collect();
+    if uv != mesh.texcoords {
+        return Err("TEXCOORD_0 differs".into());
+    }
+    let material = prim.material();
+    let texture = match tex.hdr_strength {
+        None => {
+            if !material.unlit() {
+                return Err("an LDR textured dome must be unlit".into());
             }
-            let uv: Vec<[f32; 2]> = reader
-                .read_tex_coords(0)
-                .ok_or("no TEXCOORD_0")?
-                .into_f32()
-                .collect();
-            if uv != mesh.texcoords {
-                return Err("TEXCOORD_0 differs".into());
-            }
-            let material = prim.material();
-            let texture = match tex.hdr_strength {
-                None => {
-                    if !material.unlit() {
-                        return Err("an LDR textured dome must be unlit".into());
-                    }
-                    material
-                        .pbr_metallic_roughness()
-                        .base_color_texture()
-                        .ok_or("material has no baseColorTexture")?
-                        .texture()
-                }
-                Some(strength) => {
-                    if material.emissive_strength() != Some(strength) {
-                        return Err(format!(
-                            "emissive strength {:?}, expected {strength}",
-                            material.emissive_strength()
-                        ));
-                    }
-                    if material.pbr_metallic_roughness().base_color_factor() != [0.0, 0.0, 0.0, 1.0]
-                    {
-                        return Err("an HDR dome's base colour must be black".into());
-                    }
-                    material
-                        .emissive_texture()
-                        .ok_or("material has no emissiveTexture")?
-                        .texture()
-                }
-            };
-            let png_bytes = match texture.source().source() {
-                gltf::image::Source::View { view, mime_type } => {
-                    if mime_type != "image/png" {
-                        return Err(format!("texture is {mime_type}, expected image/png"));
-                    }
-                    let data = buffers
-                        .get(view.buffer().index())
-                        .ok_or("texture buffer missing")?;
-                    data.get(view.offset()..view.offset() + view.length())
-                        .ok_or("texture view outside its buffer")?
-                }
-                gltf::image::Source::Uri { .. } => {
-                    return Err("the texture is not embedded in the file".into())
-                }
-            };
-            crate::export::png::verify(png_bytes, tex.pixels)
-                .map_err(|e| format!("texture: {e}"))?;
+            material
+                .pbr_metallic_roughness()
+                .base_color_texture()
+                .ok_or("material has no baseColorTexture")?
+                .texture()
         }
-        (None, Some(colours)) => {
-            if !prim.material().unlit() {
-                return Err("material is not KHR_materials_unlit".into());
-            }
-            let read = reader.read_colors(0).ok_or("no COLOR_0")?;
-            let max = content.colour_encoding.max_code();
-            let ok = match (read, max) {
-                (gltf::mesh::util::ReadColors::RgbF32(it), None) => it.eq(colours.iter().copied()),
-                (gltf::mesh::util::ReadColors::RgbU16(it), Some(m)) => it.eq(colours
-                    .iter()
-                    .map(|c| c.map(|ch| crate::colour::unorm(ch as f64, m) as u16))),
-                (gltf::mesh::util::ReadColors::RgbU8(it), Some(m)) => it.eq(colours
-                    .iter()
-                    .map(|c| c.map(|ch| crate::colour::unorm(ch as f64, m) as u8))),
-                _ => false,
-            };
-            if !ok {
+        Some(strength) => {
+            if material.emissive_strength() != Some(strength) {
                 return Err(format!(
-                    "COLOR_0 differs from the baked colours (encoding {})",
-                    content.colour_encoding.name()
+                    "emissive strength {:?}, expected {strength}",
+                    material.emissive_strength()
                 ));
             }
+            if material.pbr_metallic_roughness().base_color_factor() != [0.0, 0.0, 0.0, 1.0] {
+                return Err("an HDR dome's base colour must be black".into());
+            }
+            material
+                .emissive_texture()
+                .ok_or("material has no emissiveTexture")?
+                .texture()
         }
-        (None, None) => return Err("nothing to verify the colours against".into()),
+    };
+    let png_bytes = match texture.source().source() {
+        gltf::image::Source::View { view, mime_type } => {
+            if mime_type != "image/png" {
+                return Err(format!("texture is {mime_type}, expected image/png"));
+            }
+            let data = buffers
+                .get(view.buffer().index())
+                .ok_or("texture buffer missing")?;
+            data.get(view.offset()..view.offset() + view.length())
+                .ok_or("texture view outside its buffer")?
+        }
+        gltf::image::Source::Uri { .. } => {
+            return Err("the texture is not embedded in the file".into())
+        }
+    };
+    crate::export::png::verify(png_bytes, tex.pixels).map_err(|e| format!("texture: {e}"))?;
+    Ok(())
+}
+
+/// A vertex-colour dome: an unlit material and `COLOR_0` exactly the stored codes of
+/// `colours` in the content's encoding.
+fn verify_colours(
+    prim: &gltf::Primitive<'_>,
+    buffers: &[&[u8]],
+    content: &DomeContent<'_>,
+    colours: &[[f32; 3]],
+) -> Result<(), String> {
+    let reader = prim.reader(|b| buffers.get(b.index()).copied());
+    if !prim.material().unlit() {
+        return Err("material is not KHR_materials_unlit".into());
+    }
+    let read = reader.read_colors(0).ok_or("no COLOR_0")?;
+    let max = content.colour_encoding.max_code();
+    let ok = match (read, max) {
+        (gltf::mesh::util::ReadColors::RgbF32(it), None) => it.eq(colours.iter().copied()),
+        (gltf::mesh::util::ReadColors::RgbU16(it), Some(m)) => it.eq(colours
+            .iter()
+            .map(|c| c.map(|ch| crate::colour::unorm(ch as f64, m) as u16))),
+        (gltf::mesh::util::ReadColors::RgbU8(it), Some(m)) => it.eq(colours
+            .iter()
+            .map(|c| c.map(|ch| crate::colour::unorm(ch as f64, m) as u8))),
+        _ => false,
+    };
+    if !ok {
+        return Err(format!(
+            "COLOR_0 differs from the baked colours (encoding {})",
+            content.colour_encoding.name()
+        ));
     }
     Ok(())
 }
