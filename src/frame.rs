@@ -5,6 +5,7 @@
 //! the horizon) and compass azimuth φ (0 = north, π/2 = east) is
 //! `d = (sin θ · sin φ, cos θ, −sin θ · cos φ)`. All angles here are radians.
 
+use glam::DVec3;
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// A direction on the sky given by zenith angle and compass azimuth, in radians.
@@ -68,14 +69,8 @@ pub fn angles_of(d: [f64; 3]) -> SkyAngles {
 /// `atan2(|a × b|, a · b)` — accurate near 0 and π, where `acos` of a rounded dot
 /// product loses half its digits or returns NaN for a dot product just above 1.
 pub fn angle_between(a: [f64; 3], b: [f64; 3]) -> f64 {
-    let cross = [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ];
-    let sin_part = (cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]).sqrt();
-    let cos_part = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-    sin_part.atan2(cos_part)
+    let (a, b) = (DVec3::from(a), DVec3::from(b));
+    a.cross(b).length().atan2(a.dot(b))
 }
 
 /// The angle between two directions given by their angles, through the spherical

@@ -69,6 +69,7 @@ use crate::colour::{xyy_to_xyz, xyz_to_linear_srgb, Yxy};
 use crate::error::{Parameter, ParameterError};
 use crate::sky::preetham::{TURBIDITY_MAX, TURBIDITY_MIN, TURBIDITY_RANGE};
 use crate::sky::SkyModel;
+use glam::DVec3;
 
 pub mod lighting;
 
@@ -242,14 +243,14 @@ impl Atmosphere {
     /// Total optical depth `Σᵢ τᵢ` per channel of the straight path from `eye` to `point`
     /// (metres, glTF frame; y is height above sea level).
     pub fn optical_depth(&self, eye: [f64; 3], point: [f64; 3]) -> [f64; 3] {
-        let v = [point[0] - eye[0], point[1] - eye[1], point[2] - eye[2]];
-        let s = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        let v = DVec3::from(point) - DVec3::from(eye);
+        let s = v.length();
         let h0 = eye[1];
         let (ar, am) = (1.0 / MOLECULE_SCALE_HEIGHT_M, 1.0 / HAZE_SCALE_HEIGHT_M);
         // s·cos θ = Δy exactly: no division by s, no cos θ rounding.
         let (kr, km) = (
-            (-ar * h0).exp() * s * optical_depth_factor(ar * v[1]),
-            (-am * h0).exp() * s * optical_depth_factor(am * v[1]),
+            (-ar * h0).exp() * s * optical_depth_factor(ar * v.y),
+            (-am * h0).exp() * s * optical_depth_factor(am * v.y),
         );
         std::array::from_fn(|c| self.rayleigh[c] * kr + self.mie[c] * km)
     }
@@ -430,8 +431,7 @@ impl Daylight {
     /// Lit albedo `L₀ = ρ/π (E_sun max(0, n·ŝ) + E_sky (1 + n_y)/2)`, kcd/m² per channel,
     /// for albedo ρ (linear RGB) and unit normal n.
     pub fn lit_albedo(&self, albedo: [f64; 3], normal: [f64; 3]) -> [f64; 3] {
-        let s = self.sun_direction;
-        let cos_sun = (normal[0] * s[0] + normal[1] * s[1] + normal[2] * s[2]).max(0.0);
+        let cos_sun = DVec3::from(normal).dot(self.sun_direction.into()).max(0.0);
         let sky_view = 0.5 * (1.0 + normal[1]);
         std::array::from_fn(|c| {
             albedo[c] / PI * (self.sun_irradiance[c] * cos_sun + self.sky_irradiance[c] * sky_view)
@@ -472,8 +472,8 @@ impl<'a> AerialPerspective<'a> {
     /// `F_ex` and `L_in = L_sky(d_h)(1 − F_ex)` of the path from `eye` to `point`.
     /// At zero distance `F_ex = 1` and `L_in = 0` exactly.
     pub fn path(&self, eye: [f64; 3], point: [f64; 3]) -> PathScattering {
-        let v = [point[0] - eye[0], point[1] - eye[1], point[2] - eye[2]];
-        let s = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        let v = DVec3::from(point) - DVec3::from(eye);
+        let s = v.length();
         if s == 0.0 {
             return PathScattering {
                 transmittance: [1.0; 3],
@@ -481,7 +481,7 @@ impl<'a> AerialPerspective<'a> {
             };
         }
         let tau = self.atmosphere.optical_depth(eye, point);
-        let sky = sky_radiance(self.sky, horizon_clamped(v.map(|c| c / s)));
+        let sky = sky_radiance(self.sky, horizon_clamped((v / s).to_array()));
         PathScattering {
             transmittance: tau.map(|t| (-t).exp()),
             // 1 − e^(−τ) without cancellation for small τ.
@@ -511,13 +511,12 @@ pub fn single_scattering_sun(
     eye: [f64; 3],
     point: [f64; 3],
 ) -> [f64; 3] {
-    let v = [point[0] - eye[0], point[1] - eye[1], point[2] - eye[2]];
-    let s = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let v = DVec3::from(point) - DVec3::from(eye);
+    let s = v.length();
     if s == 0.0 {
         return [0.0; 3];
     }
-    let sun = daylight.sun_direction();
-    let cos_psi = ((v[0] * sun[0] + v[1] * sun[1] + v[2] * sun[2]) / s).clamp(-1.0, 1.0);
+    let cos_psi = (v.dot(daylight.sun_direction().into()) / s).clamp(-1.0, 1.0);
     let (pr, pm) = (
         rayleigh_phase(cos_psi),
         henyey_greenstein_phase(cos_psi, MIE_HG_ASYMMETRY),

@@ -366,8 +366,7 @@ mod tests {
             y_up_to_z_up([0.0, 1.0, 0.0]),
             y_up_to_z_up([0.0, 0.0, 1.0]),
         );
-        let det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
-            + a[2] * (b[0] * c[1] - b[1] * c[0]);
+        let det = glam::Vec3::from(a).dot(glam::Vec3::from(b).cross(c.into()));
         assert_eq!(det, 1.0);
     }
 

@@ -6,6 +6,7 @@ use crate::colour::Display;
 use crate::error::{Parameter, ParameterError, TerrainError};
 use crate::geometry::terrain::TerrainMesh;
 use crate::sky::SkyModel;
+use glam::DVec3;
 use rayon::prelude::*;
 
 /// A perspective camera at the eye for [`render_perspective`].
@@ -125,25 +126,18 @@ pub fn render_perspective(
     );
     let ss = view.supersample as usize;
     let (w, h) = (view.width as usize * ss, view.height as usize * ss);
-    let forward = crate::frame::SkyAngles {
-        zenith: std::f64::consts::FRAC_PI_2 - view.pitch,
-        azimuth: view.heading,
-    }
-    .direction();
-    let cross = |a: [f64; 3], b: [f64; 3]| {
-        [
-            a[1] * b[2] - a[2] * b[1],
-            a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0],
-        ]
-    };
+    let forward = DVec3::from(
+        crate::frame::SkyAngles {
+            zenith: std::f64::consts::FRAC_PI_2 - view.pitch,
+            azimuth: view.heading,
+        }
+        .direction(),
+    );
     let right = {
-        let r = cross(forward, [0.0, 1.0, 0.0]);
-        let n = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
-        r.map(|c| c / n)
+        let r = forward.cross(DVec3::Y);
+        r / r.length()
     };
-    let up = cross(right, forward);
-    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let up = right.cross(forward);
     let tan_x = (0.5 * view.horizontal_fov).tan();
     let tan_y = tan_x * h as f64 / w as f64;
     let to_screen = |p: [f64; 3]| {
@@ -161,9 +155,9 @@ pub fn render_perspective(
         .iter()
         .zip(colours)
         .map(|(p, c)| {
-            let v = [p[0] - eye[0], p[1] - eye[1], p[2] - eye[2]];
+            let v = DVec3::from(*p) - DVec3::from(eye);
             CamVertex {
-                p: [dot(v, right), dot(v, up), dot(v, forward)],
+                p: [v.dot(right), v.dot(up), v.dot(forward)],
                 colour: c.map(f64::from),
             }
         })
@@ -263,13 +257,10 @@ pub fn render_perspective(
                     continue;
                 }
                 let nx = 2.0 * (px as f64 + 0.5) / w as f64 - 1.0;
-                let d: [f64; 3] = std::array::from_fn(|i| {
-                    forward[i] + nx * tan_x * right[i] + ny * tan_y * up[i]
-                });
-                let n = dot(d, d).sqrt();
-                let d = d.map(|c| c / n);
-                if d[1] >= 0.0 {
-                    *p = crate::bake::display_linear_rgb(sky, display, d);
+                let d = forward + nx * tan_x * right + ny * tan_y * up;
+                let d = d / d.length();
+                if d.y >= 0.0 {
+                    *p = crate::bake::display_linear_rgb(sky, display, d.to_array());
                 }
             }
         });

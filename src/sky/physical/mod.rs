@@ -356,8 +356,9 @@ impl PhysicalSky {
     }
 }
 
+/// `a · b` of two directions.
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    glam::DVec3::from(a).dot(b.into())
 }
 
 /// `φ − φs` wrapped into [−π, π].
