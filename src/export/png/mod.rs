@@ -14,11 +14,11 @@ const PIECE_BYTES: usize = 512 * 1024;
 
 /// The deflate level of the pieces: 2, the smallest output with which a 4096 × 2048
 /// textured dome stays within 10 % of the time of a reference build whose own
-/// dynamic-Huffman coder writes that texture in 606 417 B. The command
+/// dynamic-Huffman coder writes its texture in 628 398 B. The command
 /// `domegen --segments 64 --sun 30,90 --texture 4096x2048 sky.glb`, 31 runs alternating
 /// with the reference build on 2 shared AMD EPYC cores, median time relative to it and
-/// texture size: level 1 0.99× (1 381 488 B), level 2 1.07× (820 641 B), level 3 1.28×
-/// (774 555 B); level 6 (584 233 B) takes 2×. Images of one piece (time-lapse
+/// texture size: level 1 0.99× (1 453 826 B), level 2 1.07× (865 452 B), level 3 1.28×
+/// (818 362 B); level 6 (606 213 B) takes 2×. Images of one piece (time-lapse
 /// textures) do not use it.
 const LEVEL: u32 = 2;
 
