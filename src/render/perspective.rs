@@ -168,23 +168,7 @@ pub fn render_perspective(
         if t.iter().all(|v| v.p[2] < NEAR_M) {
             continue;
         }
-        // Clip against z = NEAR_M (Sutherland–Hodgman, one plane).
-        poly.clear();
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            let (ina, inb) = (a.p[2] >= NEAR_M, b.p[2] >= NEAR_M);
-            if ina {
-                poly.push(a);
-            }
-            if ina != inb {
-                let s = (NEAR_M - a.p[2]) / (b.p[2] - a.p[2]);
-                let lerp = |x: f64, y: f64| x + (y - x) * s;
-                poly.push(CamVertex {
-                    p: std::array::from_fn(|i| lerp(a.p[i], b.p[i])),
-                    colour: std::array::from_fn(|i| lerp(a.colour[i], b.colour[i])),
-                });
-            }
-        }
+        clip_near(t, &mut poly);
         for k in 1..poly.len().saturating_sub(1) {
             let v = [poly[0], poly[k], poly[k + 1]];
             let s = v.map(|x| to_screen(x.p));
@@ -193,56 +177,7 @@ pub fn render_perspective(
             if area.abs() < 1e-12 || !area.is_finite() {
                 continue;
             }
-            let x0 = s
-                .iter()
-                .map(|p| p[0])
-                .fold(f64::INFINITY, f64::min)
-                .floor()
-                .max(0.0);
-            let x1 = s
-                .iter()
-                .map(|p| p[0])
-                .fold(f64::NEG_INFINITY, f64::max)
-                .ceil();
-            let y0 = s
-                .iter()
-                .map(|p| p[1])
-                .fold(f64::INFINITY, f64::min)
-                .floor()
-                .max(0.0);
-            let y1 = s
-                .iter()
-                .map(|p| p[1])
-                .fold(f64::NEG_INFINITY, f64::max)
-                .ceil();
-            let (x1, y1) = (x1.min(w as f64), y1.min(h as f64));
-            let iz = v.map(|x| 1.0 / x.p[2]);
-            for py in y0 as usize..y1 as usize {
-                for px in x0 as usize..x1 as usize {
-                    let (qx, qy) = (px as f64 + 0.5, py as f64 + 0.5);
-                    let edge = |a: [f64; 2], b: [f64; 2]| {
-                        ((b[0] - a[0]) * (qy - a[1]) - (qx - a[0]) * (b[1] - a[1])) / area
-                    };
-                    let b0 = edge(s[1], s[2]);
-                    let b1 = edge(s[2], s[0]);
-                    let b2 = edge(s[0], s[1]);
-                    if b0 < 0.0 || b1 < 0.0 || b2 < 0.0 {
-                        continue;
-                    }
-                    let z = b0 * iz[0] + b1 * iz[1] + b2 * iz[2];
-                    let i = py * w + px;
-                    if z <= inv_depth[i] {
-                        continue;
-                    }
-                    inv_depth[i] = z;
-                    pixels[i] = std::array::from_fn(|c| {
-                        (b0 * iz[0] * v[0].colour[c]
-                            + b1 * iz[1] * v[1].colour[c]
-                            + b2 * iz[2] * v[2].colour[c])
-                            / z
-                    });
-                }
-            }
+            raster_triangle(v, s, area, (w, h), &mut inv_depth, &mut pixels);
         }
     }
     // Sky where nothing was drawn and the pixel looks above the horizon.
@@ -264,7 +199,104 @@ pub fn render_perspective(
                 }
             }
         });
-    let mut img = image::RgbImage::new(view.width, view.height);
+    Ok(downsample(&pixels, w, view.width, view.height, ss))
+}
+
+/// The triangle `t` clipped against the plane z = [`NEAR_M`] in front of the eye
+/// (Sutherland–Hodgman, one plane) into `poly`: none, three or four vertices, the
+/// cut edges' positions and colours interpolated linearly.
+fn clip_near(t: [CamVertex; 3], poly: &mut Vec<CamVertex>) {
+    poly.clear();
+    for k in 0..3 {
+        let (a, b) = (t[k], t[(k + 1) % 3]);
+        let (ina, inb) = (a.p[2] >= NEAR_M, b.p[2] >= NEAR_M);
+        if ina {
+            poly.push(a);
+        }
+        if ina != inb {
+            let s = (NEAR_M - a.p[2]) / (b.p[2] - a.p[2]);
+            let lerp = |x: f64, y: f64| x + (y - x) * s;
+            poly.push(CamVertex {
+                p: std::array::from_fn(|i| lerp(a.p[i], b.p[i])),
+                colour: std::array::from_fn(|i| lerp(a.colour[i], b.colour[i])),
+            });
+        }
+    }
+}
+
+/// Rasterises the camera-space triangle `v` at screen positions `s` (signed area
+/// `area`) into a `w × h` image: each pixel centre inside it takes the triangle's
+/// perspective-correct colour where its 1/z is larger than the depth buffer's.
+fn raster_triangle(
+    v: [CamVertex; 3],
+    s: [[f64; 2]; 3],
+    area: f64,
+    (w, h): (usize, usize),
+    inv_depth: &mut [f64],
+    pixels: &mut [[f64; 3]],
+) {
+    let x0 = s
+        .iter()
+        .map(|p| p[0])
+        .fold(f64::INFINITY, f64::min)
+        .floor()
+        .max(0.0);
+    let x1 = s
+        .iter()
+        .map(|p| p[0])
+        .fold(f64::NEG_INFINITY, f64::max)
+        .ceil();
+    let y0 = s
+        .iter()
+        .map(|p| p[1])
+        .fold(f64::INFINITY, f64::min)
+        .floor()
+        .max(0.0);
+    let y1 = s
+        .iter()
+        .map(|p| p[1])
+        .fold(f64::NEG_INFINITY, f64::max)
+        .ceil();
+    let (x1, y1) = (x1.min(w as f64), y1.min(h as f64));
+    let iz = v.map(|x| 1.0 / x.p[2]);
+    for py in y0 as usize..y1 as usize {
+        for px in x0 as usize..x1 as usize {
+            let (qx, qy) = (px as f64 + 0.5, py as f64 + 0.5);
+            let edge = |a: [f64; 2], b: [f64; 2]| {
+                ((b[0] - a[0]) * (qy - a[1]) - (qx - a[0]) * (b[1] - a[1])) / area
+            };
+            let b0 = edge(s[1], s[2]);
+            let b1 = edge(s[2], s[0]);
+            let b2 = edge(s[0], s[1]);
+            if b0 < 0.0 || b1 < 0.0 || b2 < 0.0 {
+                continue;
+            }
+            let z = b0 * iz[0] + b1 * iz[1] + b2 * iz[2];
+            let i = py * w + px;
+            if z <= inv_depth[i] {
+                continue;
+            }
+            inv_depth[i] = z;
+            pixels[i] = std::array::from_fn(|c| {
+                (b0 * iz[0] * v[0].colour[c]
+                    + b1 * iz[1] * v[1].colour[c]
+                    + b2 * iz[2] * v[2].colour[c])
+                    / z
+            });
+        }
+    }
+}
+
+/// The supersampled linear `pixels` (`w` wide) averaged over each `ss × ss` block into
+/// a `width × height` sRGB image.
+fn downsample(
+    pixels: &[[f64; 3]],
+    w: usize,
+    width: u32,
+    height: u32,
+    ss: usize,
+) -> image::RgbImage {
+    let mut img = image::RgbImage::new(width, height);
     let norm = 1.0 / (ss * ss) as f64;
     for (x, y, px) in img.enumerate_pixels_mut() {
         let mut sum = [0.0; 3];
@@ -278,5 +310,5 @@ pub fn render_perspective(
         }
         *px = image::Rgb(sum.map(|c| crate::colour::linear_to_srgb8(c * norm)));
     }
-    Ok(img)
+    img
 }
