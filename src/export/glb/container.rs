@@ -65,14 +65,14 @@ mod tests {
         // glTF 2.0 §4.4: a 12-byte header (magic, version 2, total length), then each
         // chunk as length, type and data, the JSON padded with spaces and the BIN with
         // zeros to 4 bytes.
-        let glb = glb_container(b"{\"a\":1}x", &[1, 2, 3, 4, 5]);
+        let glb = glb_container(b"{\"a\":1}", &[1, 2, 3, 4, 5]);
         let mut want = Vec::new();
         want.extend(b"glTF");
         want.extend(2u32.to_le_bytes());
-        want.extend(48u32.to_le_bytes());
-        want.extend(12u32.to_le_bytes());
+        want.extend(44u32.to_le_bytes()); // 12 + (8 + 8) + (8 + 8)
+        want.extend(8u32.to_le_bytes());
         want.extend(b"JSON");
-        want.extend(b"{\"a\":1}x   ");
+        want.extend(b"{\"a\":1} ");
         want.extend(8u32.to_le_bytes());
         want.extend(b"BIN\0");
         want.extend([1, 2, 3, 4, 5, 0, 0, 0]);
