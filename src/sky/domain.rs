@@ -50,40 +50,65 @@ impl Bound {
     }
 }
 
-/// The inputs a model accepts. `None` means the model does not use that input.
+/// The inputs a model accepts, each with its range: a list of [`Bound`]s keyed by
+/// [`Parameter`]. An input the list does not name is not used by the model, so a flag
+/// that sets it has no effect there (the CLI refuses such flags).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Domain {
-    /// Turbidity T.
-    pub turbidity: Bound,
-    /// Sun zenith angle θs (radians; shown in degrees).
-    pub sun_zenith: Bound,
-    /// Ground albedo ρ, for models that use it.
-    pub ground_albedo: Option<Bound>,
-    /// Observer altitude above sea level (m), for models that use it.
-    pub altitude: Option<Bound>,
-    /// Ozone column (Dobson units), for models that use it.
-    pub ozone: Option<Bound>,
+    bounds: &'static [Bound],
 }
 
 impl Domain {
-    /// Checks the conditions that are constant over a sequence.
+    /// A domain of these bounds (one per parameter).
+    pub const fn new(bounds: &'static [Bound]) -> Self {
+        Self { bounds }
+    }
+
+    /// Every bounded input, in the order the model lists them.
+    pub fn bounds(&self) -> &'static [Bound] {
+        self.bounds
+    }
+
+    /// The bound of `parameter`, if the model uses it.
+    pub fn bound(&self, parameter: Parameter) -> Option<&'static Bound> {
+        self.bounds.iter().find(|b| b.parameter == parameter)
+    }
+
+    /// Whether the model reads `parameter`.
+    pub fn uses(&self, parameter: Parameter) -> bool {
+        self.bound(parameter).is_some()
+    }
+
+    /// Checks `value` against the bound of `parameter`; a parameter the model does not
+    /// use is not checked.
+    pub fn check(&self, parameter: Parameter, value: f64) -> Result<f64, ParameterError> {
+        match self.bound(parameter) {
+            Some(b) => b.check(value),
+            None => Ok(value),
+        }
+    }
+
+    /// The largest sun zenith angle (radians) the model accepts (π/2, the horizon, for a
+    /// model that lists none).
+    pub fn sun_zenith_max(&self) -> f64 {
+        self.bound(Parameter::SunZenith)
+            .map_or(std::f64::consts::FRAC_PI_2, |b| b.max)
+    }
+
+    /// Checks the conditions that are constant over a sequence: every input of
+    /// `conditions` the model uses.
     pub fn check_conditions(&self, c: &Conditions) -> Result<(), ParameterError> {
-        self.turbidity.check(c.turbidity)?;
-        if let Some(b) = &self.ground_albedo {
-            b.check(c.ground_albedo)?;
-        }
-        if let Some(b) = &self.altitude {
-            b.check(c.altitude_m)?;
-        }
-        if let Some(b) = &self.ozone {
-            b.check(c.ozone_du)?;
+        for b in self.bounds {
+            if let Some(value) = c.value(b.parameter) {
+                b.check(value)?;
+            }
         }
         Ok(())
     }
 
     /// Checks a sun position (zenith against the model; azimuth one turn either way).
     pub fn check_sun(&self, sun: SkyAngles) -> Result<(), ParameterError> {
-        self.sun_zenith.check(sun.zenith)?;
+        self.check(Parameter::SunZenith, sun.zenith)?;
         SUN_AZIMUTH.check(sun.azimuth)?;
         Ok(())
     }

@@ -132,6 +132,22 @@ pub struct Conditions {
     pub knobs: Option<physical::Knobs>,
 }
 
+impl Conditions {
+    /// The value of a bounded input, in library units ([`Domain`]): `None` for a
+    /// parameter that is not one of the conditions.
+    pub fn value(&self, parameter: crate::error::Parameter) -> Option<f64> {
+        use crate::error::Parameter as P;
+        match parameter {
+            P::Turbidity => Some(self.turbidity),
+            P::GroundAlbedo => Some(self.ground_albedo),
+            P::Altitude => Some(self.altitude_m),
+            P::Ozone => Some(self.ozone_du),
+            P::ScatteringOrders => Some(self.scattering_orders as f64),
+            _ => None,
+        }
+    }
+}
+
 impl Default for Conditions {
     fn default() -> Self {
         Self {

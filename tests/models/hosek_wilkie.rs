@@ -19,6 +19,7 @@
 //!   this is a plain relative bound within a factor of 10. Worst deviations found are printed
 //!   (`cargo test --release --test models hosek_wilkie -- --nocapture`).
 
+use domegen::error::Parameter;
 use domegen::frame::SkyAngles;
 use domegen::sky::hosek_wilkie::{data, HosekWilkie2012, DATASET_VERSION, DOMAIN};
 use domegen::sky::preetham::{sun_from_degrees, zenith_luminance_kcd};
@@ -381,14 +382,16 @@ fn the_domain_refuses_what_lies_outside_it() {
     assert!(Model::new(ModelKind::HosekWilkie2012, conditions(3.0, 1.01)).is_err());
     let model = Model::new(ModelKind::HosekWilkie2012, conditions(1.0, 1.0)).unwrap();
     assert!(model.sky(below).is_err());
-    assert_eq!(DOMAIN.turbidity.min, 1.0);
+    assert_eq!(DOMAIN.bound(Parameter::Turbidity).unwrap().min, 1.0);
 }
 
 #[test]
 fn the_seam_offers_the_model_with_its_provenance() {
     assert!(ModelKind::ALL.contains(&ModelKind::HosekWilkie2012));
     assert_eq!(ModelKind::HosekWilkie2012.name(), "hosek_wilkie2012");
-    assert!(ModelKind::HosekWilkie2012.domain().ground_albedo.is_some());
+    assert!(ModelKind::HosekWilkie2012
+        .domain()
+        .uses(Parameter::GroundAlbedo));
     let model = Model::new(
         ModelKind::HosekWilkie2012,
         Conditions {

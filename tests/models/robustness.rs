@@ -525,11 +525,9 @@ fn bounded_inputs() -> Vec<Bounded> {
         });
     };
     for kind in ModelKind::ALL {
-        let d = kind.domain();
-        bound("turbidity", d.turbidity);
-        bound("sun zenith", d.sun_zenith);
-        for b in [d.ground_albedo, d.altitude, d.ozone].into_iter().flatten() {
-            bound("physical input", b);
+        for b in kind.domain().bounds() {
+            let name = format!("{:?} of {}", b.parameter, kind.name());
+            bound(Box::leak(name.into_boxed_str()), *b);
         }
     }
     bound("sun azimuth", SUN_AZIMUTH);

@@ -105,7 +105,7 @@ pub fn keyframe_frames(
     kind: ModelKind,
     night: bool,
 ) -> Result<Vec<usize>, Error> {
-    let max = kind.domain().sun_zenith.max.to_degrees();
+    let max = kind.domain().sun_zenith_max().to_degrees();
     let frames: Vec<usize> = sequence
         .frames()
         .iter()

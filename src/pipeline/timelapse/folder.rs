@@ -299,7 +299,7 @@ pub fn manifest_json(
         "night_sky_luminance_kcd": crate::sky::night::NIGHT_SKY_LUMINANCE_KCD,
         "below_horizon": format!(
             "frames whose apparent sun zenith exceeds {} degrees are outside the {} model and are not written (file null; status below_horizon, or night where the model reaches below the horizon), unless --night writes them as natural night-sky domes",
-            crate::error::shown(model.kind().domain().sun_zenith.max.to_degrees()),
+            crate::error::shown(model.kind().domain().sun_zenith_max().to_degrees()),
             model.kind().name()
         ),
         "sequence": sequence.description,

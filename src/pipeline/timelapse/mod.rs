@@ -198,7 +198,7 @@ pub fn frame_sky(
 /// Whether the model can make the sky of this sun ([`frame_sky`] gives Some).
 pub fn in_domain(kind: ModelKind, sun: &solar::SolarPosition) -> bool {
     let zenith = sun_from_degrees(sun.zenith_deg.max(0.0), sun.azimuth_deg);
-    zenith.zenith <= kind.domain().sun_zenith.max
+    zenith.zenith <= kind.domain().sun_zenith_max()
 }
 
 /// Renders (this shard of) a sequence into `options.out_dir` and writes the manifest.
@@ -407,7 +407,7 @@ fn run_with(
         let name = &names[frame.index];
         let sky: Box<dyn SkyModel> = match sky_or_night(model, sun, options.night)? {
             Some(sky) => sky,
-            None if model.kind().domain().sun_zenith.max > std::f64::consts::FRAC_PI_2 => {
+            None if model.kind().domain().sun_zenith_max() > std::f64::consts::FRAC_PI_2 => {
                 return Ok((FrameStatus::Night, None, None))
             }
             None => return Ok((FrameStatus::BelowHorizon, None, None)),

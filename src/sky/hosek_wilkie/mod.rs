@@ -75,8 +75,8 @@ pub const SUN_ZENITH_RANGE: &str = "0 ≤ θs ≤ 90 (degrees from the zenith; 9
 
 /// The valid domain of Hosek–Wilkie 2012: the dataset's tables, 1 ≤ T ≤ 10, albedo 0 … 1,
 /// solar elevation 0° … 90°.
-pub const DOMAIN: Domain = Domain {
-    turbidity: Bound {
+pub const DOMAIN: Domain = Domain::new(&[
+    Bound {
         parameter: Parameter::Turbidity,
         min: TURBIDITY_MIN,
         max: TURBIDITY_MAX,
@@ -85,7 +85,7 @@ pub const DOMAIN: Domain = Domain {
         below: "the Hosek–Wilkie dataset starts at T = 1 (pure air); the fit is not defined below",
         above: "the Hosek–Wilkie dataset ends at T = 10; the fit is not defined above",
     },
-    sun_zenith: Bound {
+    Bound {
         parameter: Parameter::SunZenith,
         min: 0.0,
         max: FRAC_PI_2,
@@ -94,10 +94,8 @@ pub const DOMAIN: Domain = Domain {
         below: "a zenith angle is measured from the zenith and cannot be negative",
         above: "the sun is below the horizon; the Hosek–Wilkie dataset covers solar elevations from 0° to 90° only",
     },
-    ground_albedo: Some(GROUND_ALBEDO),
-    altitude: None,
-    ozone: None,
-};
+    GROUND_ALBEDO,
+]);
 
 /// The nine distribution parameters of one channel (paper eq. 9), interpolated for one sky.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -208,10 +206,8 @@ impl HosekWilkie2012 {
     /// `turbidity` in [1, 10], `ground_albedo` in [0, 1], `sun.zenith` in [0, π/2],
     /// `sun.azimuth` in [−2π, 2π] (wrapped into [0, 2π)).
     pub fn new(turbidity: f64, ground_albedo: f64, sun: SkyAngles) -> Result<Self, ParameterError> {
-        DOMAIN.turbidity.check(turbidity)?;
-        if let Some(bound) = &DOMAIN.ground_albedo {
-            bound.check(ground_albedo)?;
-        }
+        DOMAIN.check(Parameter::Turbidity, turbidity)?;
+        DOMAIN.check(Parameter::GroundAlbedo, ground_albedo)?;
         DOMAIN.check_sun(sun)?;
         let sun = SkyAngles {
             zenith: sun.zenith,

@@ -57,8 +57,8 @@ pub const SUN_ZENITH_MAX: f64 = 108.0 * PI / 180.0;
 pub const DEFAULT_SCATTERING_ORDERS: u32 = 20;
 
 /// The valid domain of the physical model.
-pub const DOMAIN: Domain = Domain {
-    turbidity: Bound {
+pub const DOMAIN: Domain = Domain::new(&[
+    Bound {
         parameter: Parameter::Turbidity,
         min: 1.0,
         max: 10.0,
@@ -67,7 +67,7 @@ pub const DOMAIN: Domain = Domain {
         below: "T = 1 is pure air; smaller values would mean negative aerosol",
         above: "beyond T = 10 the haze is no longer a clear sky, for which the turbidity-to-aerosol mapping was made",
     },
-    sun_zenith: Bound {
+    Bound {
         parameter: Parameter::SunZenith,
         min: 0.0,
         max: SUN_ZENITH_MAX,
@@ -76,8 +76,8 @@ pub const DOMAIN: Domain = Domain {
         below: "a zenith angle is measured from the zenith and cannot be negative",
         above: "with the sun more than 18° below the horizon the sky's light is airglow and starlight, which the model does not simulate",
     },
-    ground_albedo: Some(GROUND_ALBEDO),
-    altitude: Some(Bound {
+    GROUND_ALBEDO,
+    Bound {
         parameter: Parameter::Altitude,
         min: 0.0,
         max: 50_000.0,
@@ -85,8 +85,8 @@ pub const DOMAIN: Domain = Domain {
         allowed: "0 ≤ altitude ≤ 50000 (metres above sea level)",
         below: "the model's ground is at sea level; the observer cannot be below it",
         above: "the model's atmosphere ends at 60 km; above 50 km it no longer has a sky around the observer",
-    }),
-    ozone: Some(Bound {
+    },
+    Bound {
         parameter: Parameter::Ozone,
         min: 0.0,
         max: 1000.0,
@@ -94,8 +94,9 @@ pub const DOMAIN: Domain = Domain {
         allowed: "0 ≤ ozone ≤ 1000 (Dobson units; 0 turns ozone off)",
         below: "an amount of ozone cannot be negative",
         above: "Earth's ozone column stays below about 600 DU; 1000 is the model's limit",
-    }),
-};
+    },
+    SCATTERING_ORDERS,
+]);
 
 /// Scattering orders N: 1 = single scattering only.
 pub const SCATTERING_ORDERS: Bound = Bound {
@@ -177,18 +178,17 @@ pub struct PhysicalAtmosphere {
 }
 
 impl PhysicalAtmosphere {
-    /// Checks the settings against [`DOMAIN`] and [`SCATTERING_ORDERS`] and builds the
+    /// Checks the settings against [`DOMAIN`] and builds the
     /// tables (in parallel).
     pub fn new(settings: &PhysicalSettings) -> Result<Self, ParameterError> {
-        DOMAIN.turbidity.check(settings.turbidity)?;
-        GROUND_ALBEDO.check(settings.ground_albedo)?;
-        if let Some(b) = &DOMAIN.altitude {
-            b.check(settings.altitude_m)?;
-        }
-        if let Some(b) = &DOMAIN.ozone {
-            b.check(settings.ozone_du)?;
-        }
-        SCATTERING_ORDERS.check(settings.scattering_orders as f64)?;
+        DOMAIN.check(Parameter::Turbidity, settings.turbidity)?;
+        DOMAIN.check(Parameter::GroundAlbedo, settings.ground_albedo)?;
+        DOMAIN.check(Parameter::Altitude, settings.altitude_m)?;
+        DOMAIN.check(Parameter::Ozone, settings.ozone_du)?;
+        DOMAIN.check(
+            Parameter::ScatteringOrders,
+            settings.scattering_orders as f64,
+        )?;
         let settings = PhysicalSettings {
             knobs: settings.knobs.clamped(),
             ..*settings

@@ -45,8 +45,8 @@ pub const SUN_ZENITH_RANGE: &str = "0 ≤ θs ≤ 90 (degrees from the zenith; 9
 
 /// The valid domain of Preetham 1999 (docs/CONVENTIONS.md §3): 1.7 ≤ T ≤ 10, the sun
 /// on or above the horizon. Ground albedo is not an input of the model.
-pub const DOMAIN: Domain = Domain {
-    turbidity: Bound {
+pub const DOMAIN: Domain = Domain::new(&[
+    Bound {
         parameter: Parameter::Turbidity,
         min: TURBIDITY_MIN,
         max: TURBIDITY_MAX,
@@ -55,7 +55,7 @@ pub const DOMAIN: Domain = Domain {
         below: "the Preetham fit gives negative sky luminance below T = 1.644 and divides by zero at T = 1.643",
         above: "the Preetham fit is only defined up to T = 10 and gives negative luminance with a low sun above T = 11.2",
     },
-    sun_zenith: Bound {
+    Bound {
         parameter: Parameter::SunZenith,
         min: 0.0,
         max: SUN_ZENITH_MAX,
@@ -64,10 +64,7 @@ pub const DOMAIN: Domain = Domain {
         below: "a zenith angle is measured from the zenith and cannot be negative",
         above: "the sun is below the horizon, where the Preetham fit gives negative luminance",
     },
-    ground_albedo: None,
-    altitude: None,
-    ozone: None,
-};
+]);
 
 /// The five Perez coefficients (A, B, C, D, E) of one quantity (Y, x or y).
 ///
@@ -206,7 +203,7 @@ impl Preetham1999 {
     /// `turbidity` must lie in [`TURBIDITY_MIN`, `TURBIDITY_MAX`], `sun.zenith` in
     /// [0, π/2], `sun.azimuth` in [−2π, 2π] (wrapped into [0, 2π)).
     pub fn new(turbidity: f64, sun: SkyAngles) -> Result<Self, ParameterError> {
-        DOMAIN.turbidity.check(turbidity)?;
+        DOMAIN.check(Parameter::Turbidity, turbidity)?;
         DOMAIN.check_sun(sun)?;
         let sun = SkyAngles {
             zenith: sun.zenith,
