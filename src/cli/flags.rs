@@ -1,8 +1,72 @@
 //! The raw command line as clap parses it: flags with their help texts, ranges and
 //! defaults. Nothing here is validated; [`super`] turns these into library types once.
 
-use clap::Parser;
+use clap::{Parser, ValueEnum};
 use std::path::PathBuf;
+
+/// `--model`: the sky model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelName {
+    /// Preetham, Shirley & Smits 1999.
+    Preetham,
+    /// Hosek & Wilkie 2012, XYZ dataset 1.4a.
+    HosekWilkie,
+    /// A spectral spherical-shell atmosphere (Hillaire 2020, Bruneton 2017).
+    Physical,
+}
+
+/// `--quality`: the physical model's accuracy preset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum QualityName {
+    /// Small tables, few steps.
+    Draft,
+    /// The default preset.
+    Default,
+    /// Large tables, many steps.
+    Reference,
+}
+
+/// `--color-format`: how COLOR_0 is stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ColorFormatName {
+    /// 32-bit float.
+    Float,
+    /// Normalized unsigned short.
+    Unorm16,
+    /// Normalized unsigned byte.
+    Unorm8,
+}
+
+/// `--tonemap`: the display curve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TonemapName {
+    /// 1 − e^−L.
+    Seed,
+    /// L / (1 + L).
+    Reinhard,
+    /// Narkowicz 2015's ACES fit.
+    Aces,
+    /// Linear HDR radiance.
+    None,
+}
+
+/// `--precision`: the arithmetic of the sky evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PrecisionName {
+    /// The vectorised f32 kernel.
+    F32,
+    /// The f64 reference path.
+    F64,
+}
+
+/// `--animate-encoding`: how a keyframe's COLOR_0 displacement is stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MorphEncodingName {
+    /// Normalized signed short.
+    Snorm16,
+    /// 32-bit float.
+    Float,
+}
 
 /// Every number on the command line is read one way: surrounding whitespace is ignored
 /// (`--turbidity " 3"` is 3, as `--sun "30 ,90"` is 30,90); paths are taken as typed.
@@ -13,16 +77,16 @@ where
     s.trim().parse::<T>().map_err(|e| e.to_string())
 }
 
-const AFTER_HELP: &str = "\
+/// The first paragraph of the dome command's help footer; the models' valid domains
+/// follow it (printed from the library by `super::ranges`), then [`AFTER_HELP`].
+pub const AFTER_HELP_FRAME: &str = "\
 Frame: glTF +Y up, metres; north = -Z, east = +X. --sun 30,90 puts the sun 30° from the
-zenith (60° above the horizon) due east.
+zenith (60° above the horizon) due east.";
 
-Valid domain of the Preetham et al. 1999 fit: 1.7 <= T <= 10 and 0 <= THETA <= 90.
-Below T = 1.7 the fit gives negative luminance (and divides by zero at T = 1.643); above
-T = 10 it was never fitted and turns negative with a low sun; a sun below the horizon is
-outside the model. Such values are refused with exit code 2.
-
-Output: one .glb with one unlit mesh. Without --texture the sky is in COLOR_0 (linear,
+/// The rest of the dome command's help footer.
+pub const AFTER_HELP: &str = "\
+Output: one .glb holding the unlit dome mesh, and the sun light, sun disc and terrain
+nodes when asked for. Without --texture the sky is in COLOR_0 (linear,
 clamped to [0, 1]); with --texture it is an sRGB PNG in baseColorTexture and COLOR_0 is
 left out, so the sky never shows as texture x COLOR_0. The file is read back and verified
 before it is renamed into place; a failed run leaves no file and changes none. At most
@@ -43,7 +107,7 @@ Exit codes: 0 written, 2 bad input (nothing written), 1 failure while writing.";
 /// `domegen [OPTIONS] [OUT.glb]` writes one dome; `domegen timelapse ...` writes a
 /// sequence of domes over a day for a place.
 #[derive(Debug, Parser)]
-#[command(name = "domegen", version, after_help = AFTER_HELP, args_conflicts_with_subcommands = true)]
+#[command(name = "domegen", version, args_conflicts_with_subcommands = true)]
 pub struct RawArgs {
     /// Write a time-lapse sequence instead of one dome.
     #[command(subcommand)]
@@ -54,7 +118,7 @@ pub struct RawArgs {
     pub output: PathBuf,
 
     /// Sun position in degrees: zenith angle THETA (0 = overhead, 90 = on the horizon)
-    /// and compass azimuth PHI (0 = north, 90 = east, -360 to 360).
+    /// and compass azimuth PHI (0 = north, 90 = east).
     #[arg(
         long,
         default_value = "45,180",
@@ -174,32 +238,32 @@ pub struct DomeFlags {
     /// Add the sun as a glTF KHR_lights_punctual directional light on a node "sun":
     /// intensity = direct normal illuminance in lux, colour = the transmitted sun's linear
     /// Rec. 709 chromaticity (Preetham 1999 spectral transmittance at this turbidity).
-    /// Nothing is added with the sun on the horizon.
+    /// Nothing is added with the sun on or below the horizon.
     #[arg(long = "sun-light")]
     pub sun_light: bool,
 
     /// Draw the solar disc (angular radius 16', Eddington limb darkening): per texel
     /// with antialiased edges in textures, previews and environment maps (HDR at its
     /// true radiance), and as a small unlit mesh node "sun_disc" just inside a
-    /// vertex-colour dome, which cannot resolve it. Nothing with the sun on the horizon.
+    /// vertex-colour dome, which cannot resolve it. Nothing with the sun on or below the horizon.
     #[arg(long = "sun-disc")]
     pub sun_disc: bool,
 
-    /// The sky model: preetham (Preetham, Shirley & Smits 1999; the default; 1.7 <= T <=
-    /// 10, sun above the horizon), hosek-wilkie (Hosek & Wilkie 2012, XYZ dataset 1.4a;
-    /// 1 <= T <= 10, 0 <= albedo <= 1, sun above the horizon) or physical (a spectral
-    /// spherical-shell atmosphere with multiple scattering, ozone and altitude, after
-    /// Hillaire 2020 and Bruneton 2017; 1 <= T <= 10, the sun down to 18° below the
-    /// horizon, THETA <= 108).
-    #[arg(long, default_value = "preetham", value_name = "MODEL", value_parser = ["preetham", "hosek-wilkie", "physical"])]
-    pub model: String,
+    /// The sky model: preetham (Preetham, Shirley & Smits 1999; the default),
+    /// hosek-wilkie (Hosek & Wilkie 2012, XYZ dataset 1.4a, with a ground albedo) or
+    /// physical (a spectral spherical-shell atmosphere with multiple scattering, ozone and
+    /// altitude, after Hillaire 2020 and Bruneton 2017, the sun down to 18° below the
+    /// horizon). Each model's ranges are given with --turbidity, --sun and the flags it
+    /// reads.
+    #[arg(long, value_enum, default_value_t = ModelName::Preetham, value_name = "MODEL")]
+    pub model: ModelName,
 
-    /// physical: the observer's altitude above sea level in metres, 0 to 50000
-    /// [default: 0; in a time-lapse, --elevation (0 below sea level)].
+    /// physical: the observer's altitude above sea level in metres [default: 0; in a
+    /// time-lapse, --elevation (0 below sea level)].
     #[arg(long, value_name = "M", allow_hyphen_values = true, value_parser = num::<f64>)]
     pub altitude: Option<f64>,
 
-    /// physical: the ozone column in Dobson units (0 turns ozone off), 0 to 1000.
+    /// physical: the ozone column in Dobson units (0 turns ozone off).
     #[arg(
         long,
         default_value_t = 300.0,
@@ -207,13 +271,13 @@ pub struct DomeFlags {
         allow_hyphen_values = true, value_parser = num::<f64>)]
     pub ozone: f64,
 
-    /// physical: scattering orders (1 = single scattering only), 1 to 50.
+    /// physical: scattering orders (1 = single scattering only).
     #[arg(long = "scattering-orders", default_value_t = 20, value_name = "N", value_parser = num::<u32>)]
     pub scattering_orders: u32,
 
     /// physical: table sizes and integration steps, draft, default or reference.
-    #[arg(long, default_value = "default", value_name = "Q", value_parser = ["draft", "default", "reference"])]
-    pub quality: String,
+    #[arg(long, value_enum, default_value_t = QualityName::Default, value_name = "Q")]
+    pub quality: QualityName,
 
     /// physical: the accuracy knobs one by one, over --quality's: a list key=value,... of
     /// bins=N (wavelength bins, 12-48), transmittance=MUxR (table texels),
@@ -231,8 +295,8 @@ pub struct DomeFlags {
     #[arg(long, value_name = "LIST")]
     pub knobs: Option<String>,
 
-    /// Ground albedo, 0 to 1 (0 = black): the ground of environment maps, lit by the
-    /// sky's own irradiance, and for hosek-wilkie the model's own ground albedo.
+    /// Ground albedo (0 = black): the ground of environment maps, lit by the sky's own
+    /// irradiance, and for hosek-wilkie and physical the model's own ground albedo.
     #[arg(
         long = "ground-albedo",
         default_value_t = 0.0,
@@ -240,8 +304,7 @@ pub struct DomeFlags {
         allow_hyphen_values = true, value_parser = num::<f64>)]
     pub ground_albedo: f64,
 
-    /// Atmospheric turbidity T: 1.7 to 10 for preetham, 1 to 10 for hosek-wilkie (2 = very clear, 3 = clear, 6 = light haze,
-    /// 10 = hazy).
+    /// Atmospheric turbidity T (2 = very clear, 3 = clear, 6 = light haze, 10 = hazy).
     #[arg(
         long,
         default_value_t = 3.0,
@@ -266,15 +329,15 @@ pub struct DomeFlags {
 
     /// How COLOR_0 is stored: float (32-bit, exact), unorm16 or unorm8 (normalized
     /// integers, smaller). Values are linear in every case.
-    #[arg(long = "color-format", default_value = "float", value_name = "FORMAT", value_parser = ["float", "unorm16", "unorm8"])]
-    pub color_format: String,
+    #[arg(long = "color-format", value_enum, default_value_t = ColorFormatName::Float, value_name = "FORMAT")]
+    pub color_format: ColorFormatName,
 
     /// Tone map applied to luminance L = 2^EV · Y / 25 kcd/m²: seed (1 − e^−L, the
     /// default), reinhard (L/(1+L), Reinhard et al. 2002), aces (Narkowicz 2015 fit), or
     /// none: linear HDR radiance, Y in kcd/m², which needs --texture (it becomes an
     /// emissive texture with KHR_materials_emissive_strength; COLOR_0 must stay in [0, 1]).
-    #[arg(long, default_value = "seed", value_name = "CURVE", value_parser = ["seed", "reinhard", "aces", "none"])]
-    pub tonemap: String,
+    #[arg(long, value_enum, default_value_t = TonemapName::Seed, value_name = "CURVE")]
+    pub tonemap: TonemapName,
 
     /// Exposure correction in EV (stops), -20 to 20: luminance is multiplied by 2^EV
     /// before the tone map (+1 doubles it).
@@ -295,8 +358,8 @@ pub struct DomeFlags {
     /// in linear RGB, on the fastest SIMD path the CPU has (avx512, avx2+fma, sse2;
     /// DOMEGEN_SIMD=name takes that path, and is refused if this CPU lacks it),
     /// recorded as extras.simd) or f64 (the reference path, about 8x slower).
-    #[arg(long, default_value = "f32", value_name = "PRECISION", value_parser = ["f32", "f64"])]
-    pub precision: String,
+    #[arg(long, value_enum, default_value_t = PrecisionName::F32, value_name = "PRECISION")]
+    pub precision: PrecisionName,
 }
 
 /// Subcommands.
@@ -344,16 +407,16 @@ is written to a temporary file, verified and renamed; --resume keeps valid frame
 /// Flags of `domegen timelapse`.
 #[derive(Debug, clap::Args)]
 pub struct TimelapseFlags {
-    /// Latitude in degrees, north positive, -90 to 90.
+    /// Latitude in degrees, north positive.
     #[arg(long, value_name = "DEG", allow_hyphen_values = true, value_parser = num::<f64>)]
     pub lat: f64,
 
-    /// Longitude in degrees, east positive, -180 to 180.
+    /// Longitude in degrees, east positive.
     #[arg(long, value_name = "DEG", allow_hyphen_values = true, value_parser = num::<f64>)]
     pub lon: f64,
 
-    /// Elevation above sea level in metres, -1000 to 10000 (below the Dead Sea to above
-    /// Everest; sets the standard-atmosphere pressure and temperature for refraction).
+    /// Elevation above sea level in metres (sets the standard-atmosphere pressure and
+    /// temperature for refraction).
     #[arg(
         long,
         default_value_t = 0.0,
@@ -432,8 +495,8 @@ pub struct TimelapseFlags {
 
     /// How --animate stores each keyframe's COLOR_0 displacement: snorm16 (normalized
     /// signed short, 8 bytes a vertex, error <= 1.5e-5) or float (12 bytes, exact).
-    #[arg(long = "animate-encoding", default_value = "snorm16", value_parser = ["snorm16", "float"])]
-    pub animate_encoding: String,
+    #[arg(long = "animate-encoding", value_enum, default_value_t = MorphEncodingName::Snorm16, value_name = "ENCODING")]
+    pub animate_encoding: MorphEncodingName,
 
     #[command(flatten)]
     pub dome: DomeFlags,

@@ -18,6 +18,7 @@ use domegen::{Error, Parameter, ParameterError};
 use std::path::PathBuf;
 
 mod flags;
+mod ranges;
 mod sequence;
 mod terrain;
 
@@ -137,27 +138,63 @@ fn typed(m: &clap::ArgMatches, id: &str) -> bool {
     m.value_source(id) == Some(clap::parser::ValueSource::CommandLine)
 }
 
+/// The flags that set a model input, by the [`Parameter`] a model's `Domain` lists and
+/// the clap id of the flag. A model whose domain does not list a parameter does not
+/// read it, so its flag is refused there.
+const MODEL_INPUTS: [(Parameter, &str); 5] = [
+    (Parameter::Turbidity, "turbidity"),
+    (Parameter::GroundAlbedo, "ground_albedo"),
+    (Parameter::Altitude, "altitude"),
+    (Parameter::Ozone, "ozone"),
+    (Parameter::ScatteringOrders, "scattering_orders"),
+];
+
+/// The physical model's settings that are not bounded inputs (presets and knobs).
+const PHYSICAL_SETTINGS: [&str; 2] = ["quality", "knobs"];
+
+/// The `--model` names of the models that read `parameter`, as "--model a or b".
+fn models_using(parameter: Parameter) -> String {
+    let names: Vec<String> = ModelKind::ALL
+        .iter()
+        .filter(|k| k.domain().uses(parameter))
+        .map(|&k| model_flag_name(k))
+        .collect();
+    format!("--model {}", names.join(" or "))
+}
+
 /// Refuses flags that would do nothing, naming what they need.
 fn refuse_idle_flags(m: &clap::ArgMatches, dome: &DomeFlags, env: bool) -> Result<(), String> {
-    let model = model_kind(&dome.model);
+    let model = dome.model.kind();
+    let name = value_name(dome.model);
     if typed(m, "color_format") && dome.texture.is_some() {
         return Err("--color-format has no effect with --texture: the texture replaces COLOR_0; leave one of them out".into());
     }
-    if typed(m, "ground_albedo") && model == ModelKind::Preetham1999 && !env {
-        return Err("--ground-albedo has no effect here: it needs --env (the map's ground) or --model hosek-wilkie or physical".into());
+    for (parameter, id) in MODEL_INPUTS {
+        if !typed(m, id) || model.domain().uses(parameter) {
+            continue;
+        }
+        // Without the model, the ground albedo still lights an environment map's ground.
+        if parameter == Parameter::GroundAlbedo {
+            if env {
+                continue;
+            }
+            return Err(format!(
+                "{} has no effect with --model {name}: it needs --env (the map's ground) or {}",
+                flag(parameter),
+                models_using(parameter)
+            ));
+        }
+        return Err(format!(
+            "{} has no effect with --model {name}: it needs {}",
+            flag(parameter),
+            models_using(parameter)
+        ));
     }
     if model != ModelKind::Physical {
-        for (id, name) in [
-            ("altitude", "--altitude"),
-            ("ozone", "--ozone"),
-            ("scattering_orders", "--scattering-orders"),
-            ("quality", "--quality"),
-            ("knobs", "--knobs"),
-        ] {
+        for id in PHYSICAL_SETTINGS {
             if typed(m, id) {
                 return Err(format!(
-                    "{name} has no effect with --model {}: it needs --model physical",
-                    dome.model
+                    "--{id} has no effect with --model {name}: it needs --model physical"
                 ));
             }
         }
@@ -267,23 +304,37 @@ fn parse_texture(s: &str) -> Result<(u32, u32), String> {
     }
 }
 
-/// The dome settings shared by one dome and a sequence, and the turbidity.
-/// The `--model` name of each model.
-fn model_flag_name(kind: ModelKind) -> &'static str {
-    match kind {
-        ModelKind::Preetham1999 => "preetham",
-        ModelKind::HosekWilkie2012 => "hosek-wilkie",
-        ModelKind::Physical => "physical",
+impl ModelName {
+    /// The library's model.
+    fn kind(self) -> ModelKind {
+        match self {
+            ModelName::Preetham => ModelKind::Preetham1999,
+            ModelName::HosekWilkie => ModelKind::HosekWilkie2012,
+            ModelName::Physical => ModelKind::Physical,
+        }
+    }
+
+    /// The `--model` name of a library model.
+    fn of(kind: ModelKind) -> Self {
+        match kind {
+            ModelKind::Preetham1999 => ModelName::Preetham,
+            ModelKind::HosekWilkie2012 => ModelName::HosekWilkie,
+            ModelKind::Physical => ModelName::Physical,
+        }
     }
 }
 
-/// The model a `--model` name selects (clap has checked the name already).
-fn model_kind(name: &str) -> ModelKind {
-    ModelKind::ALL
-        .iter()
-        .copied()
-        .find(|&k| model_flag_name(k) == name)
+/// The name clap shows for a value of a `ValueEnum` flag.
+fn value_name<T: clap::ValueEnum>(value: T) -> String {
+    value
+        .to_possible_value()
+        .map(|v| v.get_name().to_string())
         .unwrap_or_default()
+}
+
+/// The `--model` name of a library model.
+fn model_flag_name(kind: ModelKind) -> String {
+    value_name(ModelName::of(kind))
 }
 
 /// The model to build once the run is accepted: its kind and checked conditions.
@@ -331,40 +382,34 @@ fn dome_settings(
         .map_err(|e| usage(&e))?;
     let dome = DomeSpec::new(raw.segments, raw.rings, raw.radius, texture.is_some())
         .map_err(|e| usage(&e))?;
-    let colour_encoding = match raw.color_format.as_str() {
-        "float" => ColourEncoding::Float,
-        "unorm16" => ColourEncoding::Unorm16,
-        "unorm8" => ColourEncoding::Unorm8,
-        other => {
-            return Err(format!(
-                "--color-format '{other}' is not one of float, unorm16, unorm8"
-            ))
-        }
+    let colour_encoding = match raw.color_format {
+        ColorFormatName::Float => ColourEncoding::Float,
+        ColorFormatName::Unorm16 => ColourEncoding::Unorm16,
+        ColorFormatName::Unorm8 => ColourEncoding::Unorm8,
     };
-    let tonemap = Tonemap::from_name(&raw.tonemap).ok_or_else(|| {
-        format!(
-            "--tonemap '{}' is not one of seed, reinhard, aces, none",
-            raw.tonemap
-        )
-    })?;
+    let tonemap = match raw.tonemap {
+        TonemapName::Seed => Tonemap::Seed,
+        TonemapName::Reinhard => Tonemap::Reinhard,
+        TonemapName::Aces => Tonemap::AcesFilmic,
+        TonemapName::None => Tonemap::None,
+    };
     let settings = DomeSettings {
         dome,
         texture,
         colour_encoding,
         tonemap,
         exposure_ev: raw.exposure,
-        precision: if raw.precision == "f64" {
-            Precision::F64
-        } else {
-            Precision::F32
+        precision: match raw.precision {
+            PrecisionName::F32 => Precision::F32,
+            PrecisionName::F64 => Precision::F64,
         },
     };
     settings.check().map_err(|e| usage(&e))?;
-    let quality = domegen::sky::physical::Quality::ALL
-        .iter()
-        .copied()
-        .find(|q| q.name() == raw.quality)
-        .unwrap_or_default();
+    let quality = match raw.quality {
+        QualityName::Draft => domegen::sky::physical::Quality::Draft,
+        QualityName::Default => domegen::sky::physical::Quality::Default,
+        QualityName::Reference => domegen::sky::physical::Quality::Reference,
+    };
     let conditions = Conditions {
         turbidity: raw.turbidity,
         ground_albedo: raw.ground_albedo,
@@ -382,7 +427,7 @@ fn dome_settings(
             None => None,
         },
     };
-    let kind = model_kind(&raw.model);
+    let kind = raw.model.kind();
     Model::check(kind, &conditions).map_err(|e| usage(&e))?;
     Ok((ModelPlan { kind, conditions }, settings))
 }
@@ -545,8 +590,8 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
 
 /// Parses and validates the process's arguments (and `DOMEGEN_SIMD`).
 pub fn parse() -> Result<Job, Exit> {
-    use clap::{CommandFactory, FromArgMatches};
-    let m = RawArgs::command().try_get_matches().map_err(Exit::Clap)?;
+    use clap::FromArgMatches;
+    let m = ranges::command().try_get_matches().map_err(Exit::Clap)?;
     let raw = RawArgs::from_arg_matches(&m).map_err(Exit::Clap)?;
     simd_override(std::env::var_os("DOMEGEN_SIMD")).map_err(Exit::Usage)?;
     validate(raw, &m).map_err(Exit::Usage)
@@ -586,8 +631,7 @@ pub fn run(job: &Job) -> Result<String, Error> {
 
 /// The completion script of `shell` for every command and flag.
 fn completions(shell: clap_complete::Shell) -> String {
-    use clap::CommandFactory;
-    let mut cmd = RawArgs::command();
+    let mut cmd = ranges::command();
     let mut out = Vec::new();
     clap_complete::generate(shell, &mut cmd, "domegen", &mut out);
     String::from_utf8_lossy(&out).into_owned()
@@ -595,8 +639,7 @@ fn completions(shell: clap_complete::Shell) -> String {
 
 /// The manual page (roff) of domegen, or of its subcommand `command`.
 fn man_page(command: Option<&str>) -> Result<String, String> {
-    use clap::CommandFactory;
-    let mut cmd = RawArgs::command();
+    let mut cmd = ranges::command();
     cmd.build();
     let page = match command {
         // The one subcommand with a page; clap's value parser admits no other.

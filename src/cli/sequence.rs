@@ -29,10 +29,6 @@ pub(super) fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     ))
 }
 
-/// The elevation range of `--elevation`, metres: below the Dead Sea (−430 m) to above
-/// Everest (8849 m), as the terrain heights.
-const ELEVATION_RANGE_M: (f64, f64) = (-1000.0, 10000.0);
-
 pub(super) fn validate_timelapse(
     t: TimelapseFlags,
     m: &clap::ArgMatches,
@@ -44,14 +40,10 @@ pub(super) fn validate_timelapse(
         .map(domegen::pipeline::max_error::MaxError::new)
         .transpose()
         .map_err(|e| usage(&e))?;
+    // The place first: the physical model's altitude defaults to its elevation.
+    let observer =
+        Observer::with_standard_atmosphere(t.lat, t.lon, t.elevation).map_err(|e| usage(&e))?;
     let (model, settings) = dome_settings(&t.dome, t.elevation.max(0.0))?;
-    let (lo, hi) = ELEVATION_RANGE_M;
-    if !(lo..=hi).contains(&t.elevation) {
-        return Err(format!(
-            "--elevation {} is outside the allowed range -1000 to 10000 m: below the Dead Sea to above Everest, where the standard atmosphere sets the refraction",
-            domegen::error::shown_outside(t.elevation, |e| (lo..=hi).contains(&e))
-        ));
-    }
     let parallelism = std::thread::available_parallelism().map_or(1, |n| n.get());
     if t.jobs > 4 * parallelism {
         return Err(format!(
@@ -60,8 +52,6 @@ pub(super) fn validate_timelapse(
             4 * parallelism
         ));
     }
-    let observer =
-        Observer::with_standard_atmosphere(t.lat, t.lon, t.elevation).map_err(|e| usage(&e))?;
     let offset = UtcDateTime::parse_utc_offset(t.utc_offset.trim()).map_err(|e| usage(&e))?;
     let step = parse_step(&t.step)?;
     let sequence = timelapse::Sequence::new(
@@ -249,9 +239,9 @@ fn validate_animate(
     let options = timelapse::animate::AnimateOptions {
         path: path.to_path_buf(),
         rate_s_per_hour: t.animate_rate,
-        morph_encoding: match t.animate_encoding.as_str() {
-            "float" => MorphEncoding::Float,
-            _ => MorphEncoding::Snorm16,
+        morph_encoding: match t.animate_encoding {
+            MorphEncodingName::Float => MorphEncoding::Float,
+            MorphEncodingName::Snorm16 => MorphEncoding::Snorm16,
         },
         sun_light: t.dome.sun_light,
         night: t.night,

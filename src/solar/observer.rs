@@ -35,13 +35,21 @@ fn check(
     }
 }
 
+/// The elevation range of an observer, metres above sea level: below the Dead Sea
+/// (−430 m, the lowest dry land) to 100 km, the edge of space, where the air of the
+/// standard atmosphere is too thin to refract.
+pub const ELEVATION_RANGE_M: (f64, f64) = (-1000.0, 100_000.0);
+/// Geographic latitude, degrees north.
+pub const LATITUDE_RANGE_DEG: (f64, f64) = (-90.0, 90.0);
+/// Longitude, degrees east of Greenwich.
+pub const LONGITUDE_RANGE_DEG: (f64, f64) = (-180.0, 180.0);
+
 impl Observer {
     /// A validated observer.
     ///
     /// - `latitude_deg` φ: geographic latitude, −90..=90, north positive;
     /// - `longitude_deg` σ: −180..=180, **east positive** (west negative);
-    /// - `elevation_m` E: height above sea level, −6 500 000..=100 000 m (the lower bound
-    ///   is NREL's reference code's; the upper keeps the observer in the atmosphere);
+    /// - `elevation_m` E: height above sea level, [`ELEVATION_RANGE_M`];
     /// - `pressure_hpa` P: local (not sea-level) pressure, 0..=2000 hPa (= mbar); 0 turns
     ///   refraction off; above 0 the range is `solar-positioning`'s for its refraction;
     /// - `temperature_c` T: local temperature, −273 < T ≤ 100 °C (`solar-positioning`'s
@@ -58,23 +66,23 @@ impl Observer {
         check(
             Parameter::Latitude,
             latitude_deg,
-            |v| (-90.0..=90.0).contains(&v),
+            |v| (LATITUDE_RANGE_DEG.0..=LATITUDE_RANGE_DEG.1).contains(&v),
             "-90 to 90 degrees north",
             "a latitude lies between the poles",
         )?;
         check(
             Parameter::Longitude,
             longitude_deg,
-            |v| (-180.0..=180.0).contains(&v),
+            |v| (LONGITUDE_RANGE_DEG.0..=LONGITUDE_RANGE_DEG.1).contains(&v),
             "-180 to 180 degrees east",
             "longitudes are counted east of Greenwich, west negative",
         )?;
         check(
             Parameter::Elevation,
             elevation_m,
-            |v| (-6_500_000.0..=100_000.0).contains(&v),
-            "-6500000 to 100000 m",
-            "the observer stands above the Earth's centre and within the atmosphere",
+            |v| (ELEVATION_RANGE_M.0..=ELEVATION_RANGE_M.1).contains(&v),
+            "-1000 to 100000 m",
+            "from below the Dead Sea (-430 m) to the edge of space (100 km), where the standard atmosphere sets the refraction",
         )?;
         check(
             Parameter::Pressure,
@@ -102,7 +110,7 @@ impl Observer {
     /// An observer whose pressure and temperature are those of the ICAO/ISO standard
     /// atmosphere (ISO 2533:1975) at `elevation_m`, read as a geopotential height: sea
     /// level 1013.25 hPa and 15 °C, lapse rate 6.5 K/km up to 11 km, isothermal −56.5 °C
-    /// above. Below −5 000 m the standard atmosphere is taken at −5 000 m.
+    /// above.
     pub fn with_standard_atmosphere(
         latitude_deg: f64,
         longitude_deg: f64,
@@ -152,7 +160,7 @@ impl Observer {
 /// (ISO 2533: T = 288.15 K − 6.5 K/km · h, P = 1013.25 (T/288.15)^5.255876 to 11 km;
 /// P = P11 exp(−(h − 11 km)/6341.62 m) above, where g0 M/(R T11) = 1/6341.62 m).
 fn standard_atmosphere(elevation_m: f64) -> (f64, f64) {
-    let h = elevation_m.max(-5000.0);
+    let h = elevation_m;
     if h <= 11_000.0 {
         let t_k = 288.15 - 0.0065 * h;
         (1013.25 * (t_k / 288.15).powf(5.255_876), t_k - 273.15)

@@ -577,10 +577,10 @@ fn bounded_inputs() -> Vec<Bounded> {
     );
     f(
         "elevation",
-        -6.5e6,
+        -1000.0,
         1e5,
         closed,
-        "-6500000 to 100000",
+        "-1000 to 100000",
         Box::new(observer(2)),
         whole,
     );

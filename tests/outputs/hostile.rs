@@ -774,8 +774,8 @@ fn item_13_flags_without_effect_and_bad_extensions_are_refused() {
     refused(&["--preview", "p.jpg", "x.glb"], d, &[".png"]);
     refused(&["--osgt", "s.osg", "x.glb"], d, &[".osgt"]);
     refused(&["--env", "e.png", "x.glb"], d, &[".hdr"]);
-    let a = tl(&["--elevation", "20000"]);
-    refused(&a, d, &["--elevation", "-1000 to 10000"]);
+    let a = tl(&["--elevation", "200000"]);
+    refused(&a, d, &["--elevation", "-1000 to 100000"]);
     assert!(!d.join("x.glb").exists());
 }
 
@@ -1200,9 +1200,9 @@ fn numeric_flags() -> Vec<NumericFlag> {
                 "{}",
             ],
             "--elevation",
-            "-1000 to 10000",
+            "-1000 to 100000",
             -1000.0,
-            10000.0,
+            100000.0,
             0,
             BOTH,
         ),

@@ -368,7 +368,7 @@ fn standard_atmosphere_observer() {
     assert_close(twenty.pressure_mbar(), 54.75, 0.1, "20 km");
     assert_eq!(twenty.temperature_c(), -56.5);
     // Over the whole elevation range the air stays inside the refraction model's domain.
-    for elevation in [-6_500_000.0, -5000.0, -400.0, 8848.0, 50_000.0, 100_000.0] {
+    for elevation in [-1000.0, -400.0, 8848.0, 50_000.0, 100_000.0] {
         assert!(Observer::with_standard_atmosphere(0.0, 0.0, elevation).is_ok());
     }
     blames(

@@ -344,7 +344,7 @@ proptest::proptest! {
         second_of_day in 0.0f64..86_400.0,
         lat in -90.0f64..=90.0,
         lon in -180.0f64..=180.0,
-        elevation in -6_500_000.0f64..=100_000.0,
+        elevation in -1000.0f64..=100_000.0,
     ) {
         let start = at(MIN_YEAR, 1, 1, 0, 0, 0.0);
         let time = start.plus_seconds(86_400.0 * day as f64 + second_of_day).unwrap();

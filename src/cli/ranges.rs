@@ -1,0 +1,110 @@
+//! `--help` ranges from the library: each model input's range is printed from the
+//! models' `Domain`s, the same `Bound`s that refuse a value outside it.
+
+use super::{model_flag_name, MODEL_INPUTS};
+use clap::Command;
+use domegen::sky::domain::SUN_AZIMUTH;
+use domegen::sky::ModelKind;
+use domegen::Parameter;
+
+/// The ranges of `parameter` by model, as "preetham and hosek-wilkie: 1 ≤ T ≤ 10;
+/// physical: …", models with the same range named together; `None` if no model reads it.
+pub fn ranges(parameter: Parameter) -> Option<String> {
+    let mut groups: Vec<(&'static str, Vec<String>)> = Vec::new();
+    for &kind in ModelKind::ALL {
+        if let Some(b) = kind.domain().bound(parameter) {
+            match groups.iter_mut().find(|(allowed, _)| *allowed == b.allowed) {
+                Some((_, models)) => models.push(model_flag_name(kind)),
+                None => groups.push((b.allowed, vec![model_flag_name(kind)])),
+            }
+        }
+    }
+    if groups.is_empty() {
+        return None;
+    }
+    let every = groups.len() == 1 && groups[0].1.len() == ModelKind::ALL.len();
+    Some(
+        groups
+            .into_iter()
+            .map(|(allowed, models)| {
+                if every {
+                    allowed.to_string()
+                } else {
+                    format!("{}: {allowed}", models.join(" and "))
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
+    )
+}
+
+/// Appends `text` to an argument's help (and long help, when it has one).
+fn append(arg: clap::Arg, text: &str) -> clap::Arg {
+    // clap drops a doc comment's final full stop; a sentence follows here.
+    let sentence = |h: &str| {
+        let h = h.trim_end();
+        if h.ends_with('.') || h.is_empty() {
+            h.to_string()
+        } else {
+            format!("{h}.")
+        }
+    };
+    let help = arg.get_help().map(|h| sentence(&h.to_string()));
+    let long = arg.get_long_help().map(|h| sentence(&h.to_string()));
+    let arg = arg.help(format!("{} {text}", help.unwrap_or_default()));
+    match long {
+        Some(l) => arg.long_help(format!("{l}\n\n{text}")),
+        None => arg,
+    }
+}
+
+/// Adds the ranges of the model inputs and the sun to the help of a command that has
+/// the dome flags (the dome command and `timelapse`).
+fn with_ranges(mut cmd: Command) -> Command {
+    for (parameter, id) in MODEL_INPUTS {
+        if let Some(r) = ranges(parameter) {
+            cmd = cmd.mut_arg(id, |a| append(a, &format!("Range: {r}.")));
+        }
+    }
+    if cmd.get_arguments().any(|a| a.get_id() == "sun") {
+        let zenith = ranges(Parameter::SunZenith).unwrap_or_default();
+        cmd = cmd.mut_arg("sun", |a| {
+            append(
+                a,
+                &format!("Range: THETA {zenith}; PHI {}.", SUN_AZIMUTH.allowed),
+            )
+        });
+    }
+    cmd
+}
+
+/// Each model's valid domain, one line per model: every bound its `Domain` lists.
+pub fn domains() -> String {
+    let mut out =
+        String::from("Valid domains (a value outside is refused with exit code 2 and the reason):");
+    for &kind in ModelKind::ALL {
+        let bounds: Vec<&str> = kind.domain().bounds().iter().map(|b| b.allowed).collect();
+        out += &format!("\n  {}: {}", model_flag_name(kind), bounds.join("; "));
+    }
+    out
+}
+
+/// The command line with every range taken from the library.
+pub fn command() -> Command {
+    use super::flags::{AFTER_HELP, AFTER_HELP_FRAME};
+    use clap::CommandFactory;
+    let cmd = with_ranges(super::RawArgs::command()).after_help(format!(
+        "{AFTER_HELP_FRAME}\n\n{}\n\n{AFTER_HELP}",
+        domains()
+    ));
+    cmd.mut_subcommand("timelapse", |t| with_ranges(with_place_ranges(t)))
+}
+
+/// Adds the observer's ranges (`domegen::solar::observer`) to the time-lapse's place.
+fn with_place_ranges(cmd: Command) -> Command {
+    use domegen::solar::{ELEVATION_RANGE_M, LATITUDE_RANGE_DEG, LONGITUDE_RANGE_DEG};
+    let range = |(lo, hi): (f64, f64), unit: &str| format!("Range: {lo} to {hi}{unit}.");
+    cmd.mut_arg("lat", |a| append(a, &range(LATITUDE_RANGE_DEG, "")))
+        .mut_arg("lon", |a| append(a, &range(LONGITUDE_RANGE_DEG, "")))
+        .mut_arg("elevation", |a| append(a, &range(ELEVATION_RANGE_M, " m")))
+}
