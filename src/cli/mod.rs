@@ -564,14 +564,15 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
         }
         model.add_tables(&mut est, 1, "");
     }
-    check_memory(&est, memory_limit(&raw.dome.max_memory)?)?;
-    let sky = model.build()?.sky(sun).map_err(|e| usage(&e))?;
+    // Every value is checked before the memory estimate, so a refusal names the value.
     let max_error = raw
         .dome
         .max_error
         .map(domegen::pipeline::max_error::MaxError::new)
         .transpose()
         .map_err(|e| usage(&e))?;
+    check_memory(&est, memory_limit(&raw.dome.max_memory)?)?;
+    let sky = model.build()?.sky(sun).map_err(|e| usage(&e))?;
     Ok(Job::Single(Box::new(Args {
         sky,
         settings,

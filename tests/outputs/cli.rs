@@ -304,14 +304,14 @@ fn help_documents_ranges_defaults_and_the_domain() {
         "--sun",
         "[default: 45,180]",
         "--turbidity",
-        "1.7 to 10",
+        "1.7 ≤ T ≤ 10",
         "[default: 3]",
         "--radius",
         "[default: 500]",
         "--texture",
         "8192",
         "--preview",
-        "1.7 <= T <= 10",
+        "preetham: 1.7 ≤ T ≤ 10; 0 ≤ θs ≤ 90",
         "north = -Z",
     ] {
         assert!(help.contains(needle), "--help lacks {needle}");

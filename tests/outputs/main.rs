@@ -12,6 +12,7 @@ mod hdr;
 mod hostile;
 mod max_error;
 mod planted;
+mod ranges;
 mod sun;
 mod terrain;
 mod terrain_cli;
