@@ -104,9 +104,11 @@ fn bench_texture(c: &mut Criterion) {
         let spec = TextureSpec::new(w, h).unwrap();
         g.throughput(Throughput::Elements(w as u64 * h as u64));
         g.bench_function(format!("bake_{w}x{h}"), |bench| {
-            bench.iter(|| bake::bake_texture(black_box(&sky), spec, Tonemap::Seed, Precision::F32))
+            bench.iter(|| {
+                bake::bake_texture(black_box(&sky), spec, Tonemap::Seed, Precision::F32, None)
+            })
         });
-        let img = bake::bake_texture(&sky, spec, Tonemap::Seed, Precision::F32);
+        let img = bake::bake_texture(&sky, spec, Tonemap::Seed, Precision::F32, None);
         g.bench_function(format!("png_{w}x{h}"), |bench| {
             bench.iter(|| domegen::export::png::encode(black_box(&img)).unwrap())
         });

@@ -493,7 +493,7 @@ impl Shown {
     fn bake(sky: &Preetham1999, config: &Config, fixed: &[f64]) -> Self {
         let settings = settings_of(config.kind, config.precision);
         let mesh = build_mesh(sky, config, fixed).0;
-        let baked = generate::bake(sky, &mesh, &settings).expect("bake");
+        let baked = generate::bake(sky, &mesh, &settings, None).expect("bake");
         match config.kind {
             Kind::Vertex { placement, .. } => {
                 let enc = settings.colour_encoding;

@@ -88,7 +88,12 @@ fn main() {
     let bake_ms = median_ms(runs, || {
         keyframes = skies
             .iter()
-            .map(|s| bake(s.as_ref(), &mesh, &settings).unwrap().colours.unwrap())
+            .map(|s| {
+                bake(s.as_ref(), &mesh, &settings, None)
+                    .unwrap()
+                    .colours
+                    .unwrap()
+            })
             .collect();
     });
     let times: Vec<f32> = (0..keyframes.len()).map(|k| k as f32 / 6.0).collect();

@@ -61,7 +61,7 @@ fn main() {
                             (std::f64::consts::FRAC_PI_2 * (r as f64 + 0.5) / h as f64, w)
                         }),
                     );
-                    eval_rows(sky.as_ref(), display, Precision::F32, &azimuths, rows);
+                    eval_rows(sky.as_ref(), display, Precision::F32, &azimuths, rows, None);
                 });
                 t.elapsed().as_secs_f64() * 1e9 / (w * h) as f64
             })

@@ -54,7 +54,7 @@ fn main() {
     println!("Machine: {}; load average {}", machine(), load());
     let sky = Preetham1999::new(3.0, sun_from_degrees(45.0, 180.0)).unwrap();
     let spec = TextureSpec::new(4096, 2048).unwrap();
-    let img = bake::bake_texture(&sky, spec, Tonemap::Seed, Precision::F32);
+    let img = bake::bake_texture(&sky, spec, Tonemap::Seed, Precision::F32, None);
     let raw = img.as_raw().len();
     println!("\n| stage, 4096 × 2048 | median ms | output bytes |\n|---|---:|---:|");
     let t = median_ms(runs, || {
@@ -63,6 +63,7 @@ fn main() {
             spec,
             Tonemap::Seed,
             Precision::F32,
+            None,
         ));
     });
     println!("| sky evaluation to a linear image (all cores) | {t:.1} | — |");
@@ -72,6 +73,7 @@ fn main() {
             spec,
             Tonemap::Seed,
             Precision::F32,
+            None,
         ));
     });
     println!("| bake to sRGB8, rows straight to bytes (all cores) | {t:.1} | {raw} |");

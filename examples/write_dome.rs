@@ -6,7 +6,8 @@
 use domegen::bake::ColourEncoding;
 use domegen::colour::Tonemap;
 use domegen::geometry::dome::DomeSpec;
-use domegen::pipeline::dome::{generate, DomeSettings, PreviewRequest};
+use domegen::pipeline::dome::{generate, DomeSettings};
+use domegen::pipeline::outputs::PreviewOutput;
 use domegen::sky::{sun_from_degrees, Preetham1999};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -20,7 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         exposure_ev: 0.0,
         precision: Default::default(),
     };
-    let preview = PreviewRequest {
+    let preview = PreviewOutput {
         path: "out/example_dome.png".into(),
         side: 384,
     };

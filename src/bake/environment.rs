@@ -15,7 +15,8 @@
 //! horizontal irradiance integrated from the map's own sky rows (the Preetham model has
 //! no sun disc; ρ = 0, the default, gives a black ground).
 
-use super::grid::{self, rows_of};
+use super::grid::{self, rows_of, GridDisc, GridRow};
+use super::sun_disc::DiscOverlay;
 use super::Precision;
 use crate::colour::{Display, Tonemap};
 use crate::error::{Parameter, ParameterError};
@@ -88,23 +89,15 @@ impl EnvironmentSpec {
     }
 }
 
-/// Bakes the environment map. Returns the image and the ground's radiance (linear RGB).
+/// Bakes the environment map, with the solar disc at its true radiance when one is
+/// given (its pixels, integrated over their solid angle, give the direct normal
+/// illuminance; the ground stays lit by the sky alone). Returns the image and the
+/// ground's radiance (linear RGB).
 pub fn bake_environment(
     sky: &dyn SkyModel,
     spec: EnvironmentSpec,
     precision: Precision,
-) -> (Rgb32FImage, [f32; 3]) {
-    bake_environment_with_disc(sky, spec, precision, None)
-}
-
-/// [`bake_environment`] with the solar disc at its true radiance: its pixels, integrated
-/// over their solid angle, give the direct normal illuminance. The ground stays lit by
-/// the sky alone, as before.
-pub fn bake_environment_with_disc(
-    sky: &dyn SkyModel,
-    spec: EnvironmentSpec,
-    precision: Precision,
-    disc: Option<&super::sun_disc::DiscOverlay>,
+    disc: Option<&DiscOverlay>,
 ) -> (Rgb32FImage, [f32; 3]) {
     let (w, h) = (spec.width() as usize, spec.height() as usize);
     let display = Display {
@@ -120,7 +113,7 @@ pub fn bake_environment_with_disc(
         &mut pixels[..sky_rows * w],
         (0..sky_rows as u32).map(|r| (spec.pixel_angles(0, r).zenith, w)),
     );
-    grid::eval_rows(sky, display, precision, &azimuths, rows);
+    grid::eval_rows(sky, display, precision, &azimuths, rows, None);
     // Horizontal irradiance E = Σ L cos θ dω over the sky rows, dω = sin θ dθ dφ.
     let (d_theta, d_phi) = (PI / h as f64, TAU / w as f64);
     let mut irradiance = [0.0f64; 3];
@@ -138,22 +131,23 @@ pub fn bake_environment_with_disc(
         *p = ground;
     }
     if let Some(overlay) = disc {
-        // The disc goes on after the ground's irradiance: the ground is lit by the sky.
-        let mut disc_rows = vec![[0.0f32; 3]; sky_rows * w];
-        let scale = spec.exposure_ev.exp2() as f32;
-        for (r, line) in disc_rows.chunks_exact_mut(w).enumerate() {
-            let zenith = spec.pixel_angles(0, r as u32).zenith;
-            overlay.add_to_row(zenith, d_theta, d_phi, &azimuths, line);
-        }
-        let m = crate::colour::XYZ_TO_LINEAR_SRGB;
-        for (p, d) in pixels.iter_mut().zip(&disc_rows) {
-            if d[1] > 0.0 {
-                for k in 0..3 {
-                    let rgb = m[k][0] * d[0] as f64 + m[k][1] * d[1] as f64 + m[k][2] * d[2] as f64;
-                    p[k] += (rgb.max(0.0) as f32) * scale;
-                }
-            }
-        }
+        // The disc goes on after the ground's irradiance (the ground is lit by the sky):
+        // the rows it touches are evaluated again through the grid, disc and all.
+        let disc = GridDisc {
+            overlay,
+            d_zenith: d_theta,
+            d_azimuth: d_phi,
+        };
+        let rows: Vec<GridRow<'_>> = pixels[..sky_rows * w]
+            .chunks_exact_mut(w)
+            .enumerate()
+            .map(|(r, out)| GridRow {
+                zenith: spec.pixel_angles(0, r as u32).zenith,
+                out,
+            })
+            .filter(|row| overlay.touches(row.zenith, d_theta))
+            .collect();
+        grid::eval_rows(sky, display, precision, &azimuths, rows, Some(disc));
     }
     let flat: Vec<f32> = pixels.into_iter().flatten().collect();
     let img = Rgb32FImage::from_raw(spec.width, spec.height(), flat).expect("w·h·3 floats");

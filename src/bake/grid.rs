@@ -36,21 +36,6 @@ pub fn rows_of<'a>(
     v
 }
 
-/// Evaluates the sky's display colour (linear sRGB after `display`) on every row.
-///
-/// `azimuths` are the compass azimuths (radians) of the grid's columns; a row uses
-/// the first `out.len()` of them. In f32 the model's [`SkyModel::row_f32`] gives XYZ
-/// and [`DisplayF32`] maps it; in f64 each direction goes through [`SkyModel::xyz`].
-pub fn eval_rows(
-    sky: &dyn SkyModel,
-    display: Display,
-    precision: Precision,
-    azimuths: &[f64],
-    rows: Vec<GridRow<'_>>,
-) {
-    eval_rows_with_disc(sky, display, precision, azimuths, rows, None)
-}
-
 /// The solar disc for a grid whose texels span `d_zenith` × `d_azimuth` radians.
 #[derive(Debug, Clone, Copy)]
 pub struct GridDisc<'a> {
@@ -62,8 +47,13 @@ pub struct GridDisc<'a> {
     pub d_azimuth: f64,
 }
 
-/// [`eval_rows`] with the solar disc added to the sky before the display transform.
-pub fn eval_rows_with_disc(
+/// Evaluates the sky's display colour (linear sRGB after `display`) on every row, the
+/// solar disc (when given) added to the sky's XYZ before the display transform.
+///
+/// `azimuths` are the compass azimuths (radians) of the grid's columns; a row uses
+/// the first `out.len()` of them. In f32 the model's [`SkyModel::row_f32`] gives XYZ
+/// and [`DisplayF32`] maps it; in f64 each direction goes through [`SkyModel::xyz`].
+pub fn eval_rows(
     sky: &dyn SkyModel,
     display: Display,
     precision: Precision,

@@ -101,7 +101,14 @@ pub fn bake_vertex_colours(
         &mut colours,
         mesh.rows.iter().map(|r| (r.zenith, r.len as usize)),
     );
-    grid::eval_rows(sky, display.into(), precision, &mesh.ring_azimuths, rows);
+    grid::eval_rows(
+        sky,
+        display.into(),
+        precision,
+        &mesh.ring_azimuths,
+        rows,
+        None,
+    );
     colours
 }
 
@@ -154,18 +161,9 @@ pub fn texel_angles(spec: TextureSpec, column: u32, row: u32) -> SkyAngles {
 }
 
 /// Bakes the sky into an sRGB-encoded 8-bit texture, each texel evaluated at its own
-/// centre direction (not interpolated from vertices).
+/// centre direction (not interpolated from vertices), with the solar disc drawn per
+/// texel when one is given ([`sun_disc::DiscOverlay`]).
 pub fn bake_texture(
-    sky: &dyn SkyModel,
-    spec: TextureSpec,
-    display: impl Into<Display>,
-    precision: Precision,
-) -> RgbImage {
-    bake_texture_with_disc(sky, spec, display, precision, None)
-}
-
-/// [`bake_texture`] with the solar disc drawn per texel ([`sun_disc::DiscOverlay`]).
-pub fn bake_texture_with_disc(
     sky: &dyn SkyModel,
     spec: TextureSpec,
     display: impl Into<Display>,
@@ -177,11 +175,7 @@ pub fn bake_texture_with_disc(
     let zeniths: Vec<f64> = (0..spec.height)
         .map(|r| texel_angles(spec, 0, r).zenith)
         .collect();
-    let disc = disc.map(|overlay| grid::GridDisc {
-        overlay,
-        d_zenith: FRAC_PI_2 / h as f64,
-        d_azimuth: TAU / w as f64,
-    });
+    let disc = disc.map(|overlay| texture_disc(spec, overlay));
     let mut pixels = vec![0u8; 3 * w * h];
     grid::eval_rows_srgb8(
         sky,
@@ -195,6 +189,15 @@ pub fn bake_texture_with_disc(
     RgbImage::from_raw(spec.width, spec.height, pixels).expect("buffer has w·h·3 bytes")
 }
 
+/// The disc on a texture's grid of texels.
+fn texture_disc(spec: TextureSpec, overlay: &DiscOverlay) -> grid::GridDisc<'_> {
+    grid::GridDisc {
+        overlay,
+        d_zenith: FRAC_PI_2 / spec.height as f64,
+        d_azimuth: TAU / spec.width as f64,
+    }
+}
+
 /// The compass azimuth (radians) of each texture column's centre.
 fn texel_azimuths(spec: TextureSpec) -> Vec<f64> {
     (0..spec.width)
@@ -203,18 +206,9 @@ fn texel_azimuths(spec: TextureSpec) -> Vec<f64> {
 }
 
 /// Evaluates the sky at every texel centre (same mapping as [`bake_texture`]) and
-/// returns the linear RGB values row by row, unclamped above for HDR displays.
+/// returns the linear RGB values row by row, unclamped above for HDR displays; the
+/// solar disc is drawn per texel when one is given.
 pub fn bake_texture_linear(
-    sky: &dyn SkyModel,
-    spec: TextureSpec,
-    display: impl Into<Display>,
-    precision: Precision,
-) -> Vec<[f32; 3]> {
-    bake_texture_linear_with_disc(sky, spec, display, precision, None)
-}
-
-/// [`bake_texture_linear`] with the solar disc drawn per texel.
-pub fn bake_texture_linear_with_disc(
     sky: &dyn SkyModel,
     spec: TextureSpec,
     display: impl Into<Display>,
@@ -228,12 +222,8 @@ pub fn bake_texture_linear_with_disc(
         &mut texels,
         (0..spec.height).map(|r| (texel_angles(spec, 0, r).zenith, w)),
     );
-    let disc = disc.map(|overlay| grid::GridDisc {
-        overlay,
-        d_zenith: FRAC_PI_2 / h as f64,
-        d_azimuth: TAU / w as f64,
-    });
-    grid::eval_rows_with_disc(sky, display.into(), precision, &azimuths, rows, disc);
+    let disc = disc.map(|overlay| texture_disc(spec, overlay));
+    grid::eval_rows(sky, display.into(), precision, &azimuths, rows, disc);
     texels
 }
 
@@ -249,25 +239,16 @@ pub struct HdrTexture {
     pub strength: f32,
 }
 
-/// Bakes an [`HdrTexture`] (the display should be [`crate::colour::Tonemap::None`]).
+/// Bakes an [`HdrTexture`] (the display should be [`crate::colour::Tonemap::None`]),
+/// with the solar disc at its true radiance when one is given.
 pub fn bake_hdr_texture(
-    sky: &dyn SkyModel,
-    spec: TextureSpec,
-    display: impl Into<Display>,
-    precision: Precision,
-) -> HdrTexture {
-    bake_hdr_texture_with_disc(sky, spec, display, precision, None)
-}
-
-/// [`bake_hdr_texture`] with the solar disc at its true radiance.
-pub fn bake_hdr_texture_with_disc(
     sky: &dyn SkyModel,
     spec: TextureSpec,
     display: impl Into<Display>,
     precision: Precision,
     disc: Option<&DiscOverlay>,
 ) -> HdrTexture {
-    let texels = bake_texture_linear_with_disc(sky, spec, display, precision, disc);
+    let texels = bake_texture_linear(sky, spec, display, precision, disc);
     let strength = texels
         .par_iter()
         .map(|t| t[0].max(t[1]).max(t[2]))

@@ -76,6 +76,14 @@ impl DiscOverlay {
         }
     }
 
+    /// Whether the disc can reach a row of texels centred at zenith angle `zenith`,
+    /// `d_zenith` high ([`Self::add_to_row`] leaves any other row as it is).
+    pub fn touches(&self, zenith: f64, d_zenith: f64) -> bool {
+        let (top, bottom) = (zenith - 0.5 * d_zenith, zenith + 0.5 * d_zenith);
+        bottom >= self.sun_zenith - 2.0 * SUN_ANGULAR_RADIUS_RAD
+            && top <= self.sun_zenith + 2.0 * SUN_ANGULAR_RADIUS_RAD
+    }
+
     /// Adds the disc to one row of XYZ (kcd/m²) whose texels are centred at zenith angle
     /// `zenith`, `d_zenith` high, and at the uniformly spaced azimuths `azimuths`,
     /// `d_azimuth` apart (a texture's or an environment map's row).
@@ -88,10 +96,7 @@ impl DiscOverlay {
         out: &mut [[f32; 3]],
     ) {
         let (top, bottom) = (zenith - 0.5 * d_zenith, zenith + 0.5 * d_zenith);
-        if bottom < self.sun_zenith - 2.0 * SUN_ANGULAR_RADIUS_RAD
-            || top > self.sun_zenith + 2.0 * SUN_ANGULAR_RADIUS_RAD
-            || out.is_empty()
-        {
+        if !self.touches(zenith, d_zenith) || out.is_empty() {
             return;
         }
         // Solid angle of one texel of this row.

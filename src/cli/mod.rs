@@ -8,20 +8,22 @@ use domegen::colour::Tonemap;
 use domegen::export::environment::EnvironmentFormat;
 use domegen::geometry::dome::DomeSpec;
 use domegen::geometry::terrain::{TerrainError, TerrainSource, TerrainSpec};
-use domegen::pipeline::dome::{
-    self as generate, DomeSettings, EnvironmentRequest, Extras, PreviewRequest, TerrainRequest,
+use domegen::pipeline::dome::{DomeSettings, Parts, TerrainRequest};
+use domegen::pipeline::outputs::{
+    EnvironmentOutput, GlbOutput, OsgtOutput, Output, PreviewOutput, Run,
 };
 use domegen::pipeline::timelapse;
 use domegen::sky::{self, Conditions, Model, ModelKind};
 use domegen::solar::{Observer, UtcDateTime};
 use domegen::{Error, Parameter, ParameterError};
-use std::path::PathBuf;
 
 mod flags;
 mod sequence;
+mod single;
 mod terrain;
 
 use sequence::{run_timelapse, validate_timelapse};
+use single::run_single;
 use terrain::{terrain_request, terrain_usage};
 
 use flags::*;
@@ -31,8 +33,8 @@ use flags::*;
 pub struct Args {
     pub sky: Box<dyn domegen::sky::SkyModel>,
     pub settings: DomeSettings,
-    pub output: PathBuf,
-    pub outputs: Extras,
+    /// The files to write (the `.glb` first) and what the dome holds.
+    pub run: Run,
     /// `--max-error`: search the tessellation for this bound.
     pub max_error: Option<domegen::pipeline::max_error::MaxError>,
 }
@@ -454,7 +456,7 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
     let sun = sky::sun_from_degrees(theta, phi);
     model.kind.domain().check_sun(sun).map_err(|e| usage(&e))?;
     let terrain = terrain_request(&raw, &settings, phi)?;
-    let preview = raw.preview.map(|path| PreviewRequest {
+    let preview = raw.preview.map(|path| PreviewOutput {
         path,
         side: raw.preview_size,
     });
@@ -479,46 +481,17 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
             let spec =
                 EnvironmentSpec::new(raw.env_width, raw.dome.ground_albedo, raw.dome.exposure)
                     .map_err(|e| usage(&e))?;
-            Some(EnvironmentRequest { path, format, spec })
+            Some(EnvironmentOutput { path, format, spec })
         }
         None => None,
     };
-    let mut est = domegen::pipeline::budget::Estimate::default();
-    {
-        use domegen::pipeline::budget as b;
-        let v = settings.dome.vertex_count();
-        est.add(format!("dome {v} vertices"), v * b::DOME_BYTES_PER_VERTEX);
-        if let Some(t) = settings.texture {
-            let n = t.width() as u64 * t.height() as u64;
-            est.add(
-                format!("texture {}x{}", t.width(), t.height()),
-                n * b::TEXTURE_BYTES_PER_TEXEL,
-            );
-        }
-        if let Some(e) = &environment {
-            let n = e.spec.width() as u64 * e.spec.height() as u64;
-            est.add(
-                format!("environment map {}x{}", e.spec.width(), e.spec.height()),
-                n * b::ENVIRONMENT_BYTES_PER_PIXEL,
-            );
-        }
-        if let Some(p) = &preview {
-            est.add(
-                format!("preview {0}x{0}", p.side),
-                p.side as u64 * p.side as u64 * b::PREVIEW_BYTES_PER_PIXEL,
-            );
-        }
-        if let Some(TerrainSource::Procedural { samples, .. }) =
-            terrain.as_ref().map(|t| t.spec.source())
-        {
-            let n = *samples as u64 * *samples as u64;
-            est.add(
-                format!("terrain {samples}x{samples}"),
-                n * b::TERRAIN_BYTES_PER_SAMPLE,
-            );
-        }
-        model.add_tables(&mut est, 1, "");
-    }
+    let est = single::estimate(
+        &settings,
+        &model,
+        environment.as_ref(),
+        preview.as_ref(),
+        terrain.as_ref(),
+    );
     check_memory(&est, memory_limit(&raw.dome.max_memory)?)?;
     let sky = model.build()?.sky(sun).map_err(|e| usage(&e))?;
     let max_error = raw
@@ -527,19 +500,27 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
         .map(domegen::pipeline::max_error::MaxError::new)
         .transpose()
         .map_err(|e| usage(&e))?;
+    // The run: the .glb, then each extra file asked for, in the order they are staged.
+    let mut outputs: Vec<Box<dyn Output>> = vec![Box::new(GlbOutput::new(raw.output))];
+    outputs.extend(preview.map(|p| Box::new(p) as Box<dyn Output>));
+    outputs.extend(environment.map(|e| Box::new(e) as Box<dyn Output>));
+    outputs.extend(
+        raw.osgt
+            .map(|path| Box::new(OsgtOutput { path }) as Box<dyn Output>),
+    );
+    let run = Run {
+        outputs,
+        parts: Parts {
+            terrain,
+            sun_light: raw.dome.sun_light,
+            sun_disc: raw.dome.sun_disc,
+        },
+    };
     Ok(Job::Single(Box::new(Args {
         sky,
         settings,
         max_error,
-        output: raw.output,
-        outputs: Extras {
-            preview,
-            environment,
-            osgt: raw.osgt,
-            sun_light: raw.dome.sun_light,
-            sun_disc: raw.dome.sun_disc,
-            terrain,
-        },
+        run,
     })))
 }
 
@@ -615,105 +596,4 @@ fn man_page(command: Option<&str>) -> Result<String, String> {
         .render(&mut out)
         .map_err(|e| format!("writing the manual page: {e}"))?;
     Ok(String::from_utf8_lossy(&out).into_owned())
-}
-
-fn run_single(args: &Args) -> Result<String, Error> {
-    if let Some(bound) = args.max_error {
-        return run_max_error(args, bound);
-    }
-    let derived_eye = args
-        .outputs
-        .terrain
-        .as_ref()
-        .is_some_and(|t| t.eye.is_none());
-    let r = generate::generate_with(
-        args.sky.as_ref(),
-        &args.settings,
-        &args.output,
-        &args.outputs,
-    )
-    .map_err(|e| {
-        // The eye was derived, not typed: say so, and from what.
-        let p = match e {
-            Error::Parameter(p) | Error::Terrain(TerrainError::Parameter(p))
-                if derived_eye && p.parameter == Parameter::Eye =>
-            {
-                p
-            }
-            other => return other,
-        };
-        Error::Parameter(ParameterError {
-            value: format!(
-                "(not given; its default, 1.7 m above the terrain's centre with --radius {}, is {})",
-                domegen::error::shown(args.settings.dome.radius_m()),
-                p.value
-            ),
-            ..p
-        })
-    })?;
-    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
-    let what = match r.texture {
-        Some((w, h)) => format!("{w}x{h} texture, "),
-        None => String::new(),
-    };
-    let preview = also_written(&args.outputs);
-    Ok(format!(
-        "wrote {}: {} vertices, {} triangles, {what}{} bytes in {:.1} ms (tessellate {:.1}, evaluate {:.1}, encode {:.1}, verify {:.1} ms){preview}",
-        r.path.display(),
-        r.vertices,
-        r.triangles,
-        r.bytes,
-        ms(r.timings.total()),
-        ms(r.timings.tessellate),
-        ms(r.timings.evaluate),
-        ms(r.timings.encode),
-        ms(r.timings.verify),
-    ))
-}
-
-/// The extra outputs of the one output line (", preview sky.png, ...").
-fn also_written(outputs: &Extras) -> String {
-    let mut also = match &outputs.preview {
-        Some(p) => format!(", preview {}", p.path.display()),
-        None => String::new(),
-    };
-    if let Some(e) = &outputs.environment {
-        also += &format!(", environment {}", e.path.display());
-    }
-    if let Some(p) = &outputs.osgt {
-        also += &format!(", OSG scene {}", p.display());
-    }
-    if outputs.terrain.is_some() {
-        also += ", with terrain";
-    }
-    also
-}
-
-fn run_max_error(
-    args: &Args,
-    bound: domegen::pipeline::max_error::MaxError,
-) -> Result<String, Error> {
-    let t0 = std::time::Instant::now();
-    let (t, report) = domegen::pipeline::max_error::write_dome(
-        args.sky.as_ref(),
-        &args.settings,
-        bound,
-        &args.output,
-        &args.outputs,
-    )?;
-    Ok(format!(
-        "wrote {}: {} vertices ({} segments x {} rings), {} bytes in {:.0} ms; max ΔE00 {:.3} (bound {}), mean {:.3} over {} probes, {} candidates judged{}",
-        args.output.display(),
-        t.mesh.vertex_count(),
-        t.mesh.spec().segments(),
-        t.mesh.spec().rings(),
-        report.bytes,
-        t0.elapsed().as_secs_f64() * 1e3,
-        t.achieved.max_delta_e00,
-        bound.get(),
-        t.achieved.mean_delta_e00,
-        t.probes,
-        t.candidates,
-        also_written(&args.outputs)
-    ))
 }

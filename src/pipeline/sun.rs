@@ -1,7 +1,7 @@
 //! The sun in a dome file: the `sun` light node and the `sun_disc` mesh node, each
 //! computed from the sky's sun ([`SkySun`]) only when asked for.
 
-use super::dome::DomeSettings;
+use super::settings::DomeSettings;
 use crate::aerial;
 use crate::bake::sun_disc::{DiscMesh, DISC_MESH_DISTANCE};
 use crate::error::Error;

@@ -1,7 +1,7 @@
 //! A terrain under the dome: built, checked against the dome and the eye, lit by the
 //! sky's sun and sky, and seen through the air (aerial perspective), only when asked.
 
-use super::dome::DomeSettings;
+use super::settings::DomeSettings;
 use crate::aerial::{self, Albedo};
 use crate::error::Error;
 use crate::geometry::terrain::{self, TerrainMesh, TerrainSource, TerrainSpec};

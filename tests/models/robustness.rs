@@ -150,6 +150,7 @@ fn baked_colours_and_texels_are_always_valid() {
                 TextureSpec::new(tw, th).unwrap(),
                 Tonemap::Seed,
                 Precision::F32,
+                None,
             );
             prop_assert_eq!(img.dimensions(), (tw, th));
             Ok(())
@@ -293,6 +294,7 @@ fn corners_of_the_domain() {
                 TextureSpec::new(64, 16).unwrap(),
                 Tonemap::Seed,
                 Precision::F32,
+                None,
             );
             assert_eq!(img.dimensions(), (64, 16));
         }

@@ -36,7 +36,7 @@ fn environment_map_holds_the_models_luminance_in_kcd() {
     let sky = Preetham1999::new(3.0, sun_from_degrees(50.0, 120.0)).unwrap();
     for ev in [0.0, 1.5] {
         let spec = EnvironmentSpec::new(256, 0.0, ev).unwrap();
-        let (img, ground) = bake_environment(&sky, spec, Precision::F32);
+        let (img, ground) = bake_environment(&sky, spec, Precision::F32, None);
         assert_eq!(img.dimensions(), (256, 128));
         assert_eq!(ground, [0.0; 3], "ρ = 0 gives a black ground");
         let mut checked = 0;
@@ -67,12 +67,14 @@ fn plus_one_ev_doubles_linear_output() {
         &sky,
         EnvironmentSpec::new(64, 0.3, 0.0).unwrap(),
         Precision::F32,
+        None,
     )
     .0;
     let b = bake_environment(
         &sky,
         EnvironmentSpec::new(64, 0.3, 1.0).unwrap(),
         Precision::F32,
+        None,
     )
     .0;
     for (p, q) in a.pixels().zip(b.pixels()) {
@@ -102,6 +104,7 @@ fn ground_reflects_the_skys_irradiance() {
         &sky,
         EnvironmentSpec::new(512, rho, 0.0).unwrap(),
         Precision::F32,
+        None,
     );
     // Independent quadrature of E = ∫ L cos θ dω in f64 on a different grid.
     let hdr = Display {
@@ -147,7 +150,7 @@ fn north_is_at_a_quarter_of_the_width_and_east_at_the_centre() {
     for (azimuth, column_fraction) in [(0.0, 0.25), (90.0, 0.5), (180.0, 0.75)] {
         let sky = Preetham1999::new(3.0, sun_from_degrees(60.0, azimuth)).unwrap();
         let spec = EnvironmentSpec::new(360, 0.0, 0.0).unwrap();
-        let (img, _) = bake_environment(&sky, spec, Precision::F32);
+        let (img, _) = bake_environment(&sky, spec, Precision::F32, None);
         let row = (60.0 / 180.0 * 180.0) as u32; // θ = 60° row
         let brightest = (0..360)
             .max_by(|&a, &b| img.get_pixel(a, row).0[1].total_cmp(&img.get_pixel(b, row).0[1]))

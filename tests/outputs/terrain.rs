@@ -537,7 +537,7 @@ fn sky_irradiance_matches_the_environment_maps_ground() {
     for (t, zenith, azimuth) in [(2.0, 10.0, 30.0), (3.0, 45.0, 180.0), (8.0, 85.0, 250.0)] {
         let sky = sky(t, zenith, azimuth);
         let spec = EnvironmentSpec::new(1024, 1.0, 0.0).unwrap();
-        let (_, ground) = bake_environment(&sky, spec, Precision::F64);
+        let (_, ground) = bake_environment(&sky, spec, Precision::F64, None);
         let ours = Daylight::new(&sky).sky_irradiance();
         for c in 0..3 {
             let theirs = PI * ground[c] as f64;
@@ -1225,7 +1225,8 @@ fn perspective_view_shows_baked_terrain_below_and_the_dome_above() {
 fn no_output_of_a_dome_replaces_its_heightmap() {
     use domegen::bake::ColourEncoding;
     use domegen::pipeline::dome::TerrainRequest;
-    use domegen::pipeline::dome::{generate_with, DomeSettings, Extras, PreviewRequest};
+    use domegen::pipeline::dome::{generate_with, DomeSettings, Parts};
+    use domegen::pipeline::outputs::{PreviewOutput, Run};
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let img = image::GrayImage::from_fn(9, 9, |c, r| image::Luma([(r * 9 + c) as u8]));
@@ -1242,19 +1243,24 @@ fn no_output_of_a_dome_replaces_its_heightmap() {
         exposure_ev: 0.0,
         precision: Precision::F32,
     };
-    let extras = |preview: Option<&str>| Extras {
-        preview: preview.map(|p| PreviewRequest {
-            path: d.join(p),
-            side: 64,
-        }),
-        terrain: Some(TerrainRequest {
-            spec: spec_for(&hm, 300.0, [0.0, 20.0], 1),
-            eye: None,
-            albedo: Default::default(),
-            aerial_perspective: true,
-            view_heading: 0.0,
-        }),
-        ..Extras::default()
+    let run = |dome: &str, preview: Option<&str>| {
+        let mut run = Run::dome(d.join(dome)).with_parts(Parts {
+            terrain: Some(TerrainRequest {
+                spec: spec_for(&hm, 300.0, [0.0, 20.0], 1),
+                eye: None,
+                albedo: Default::default(),
+                aerial_perspective: true,
+                view_heading: 0.0,
+            }),
+            ..Parts::default()
+        });
+        if let Some(p) = preview {
+            run = run.with(PreviewOutput {
+                path: d.join(p),
+                side: 64,
+            });
+        }
+        run
     };
     for (dome, preview) in [
         ("h.png", None),
@@ -1262,7 +1268,7 @@ fn no_output_of_a_dome_replaces_its_heightmap() {
         ("sky.glb", Some("link.png")),
         ("hard.png", None),
     ] {
-        let e = generate_with(&sky, &settings, &d.join(dome), &extras(preview)).unwrap_err();
+        let e = generate_with(&sky, &settings, &run(dome, preview)).unwrap_err();
         let msg = e.to_string();
         assert!(e.is_usage(), "{msg}");
         assert!(
@@ -1272,6 +1278,6 @@ fn no_output_of_a_dome_replaces_its_heightmap() {
         assert_eq!(std::fs::read(&hm).unwrap(), bytes, "{dome} {preview:?}");
         assert!(!d.join("sky.glb").exists());
     }
-    generate_with(&sky, &settings, &d.join("sky.glb"), &extras(Some("p.png"))).unwrap();
+    generate_with(&sky, &settings, &run("sky.glb", Some("p.png"))).unwrap();
     assert_eq!(std::fs::read(&hm).unwrap(), bytes);
 }

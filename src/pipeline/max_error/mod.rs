@@ -465,7 +465,7 @@ pub(crate) fn refuse_texture(
 
 /// Writes the cheapest vertex-coloured dome meeting `bound` for `sky`, and the extra
 /// outputs asked for (preview, environment map, `.osgt`, terrain, sun light and disc),
-/// through the one write path ([`super::dome::generate_on`]: plan, stage, read back,
+/// through the one write path ([`super::dome::write_planned`]: plan, stage, read back,
 /// verify, commit together), with the achieved errors and the ring placement in the
 /// extras; `settings.dome`'s segments and rings are replaced by the search's. Every
 /// output path is checked before the search. Returns the tessellation and the report.
@@ -473,15 +473,10 @@ pub fn write_dome(
     sky: &dyn SkyModel,
     settings: &super::dome::DomeSettings,
     bound: MaxError,
-    path: &std::path::Path,
-    outputs: &super::dome::Extras,
+    run: &super::outputs::Run,
 ) -> Result<(Tessellation, super::dome::Report), crate::error::Error> {
     refuse_texture(settings, bound)?;
-    let mut paths = vec![path];
-    paths.extend(outputs.preview.as_ref().map(|p| p.path.as_path()));
-    paths.extend(outputs.environment.as_ref().map(|e| e.path.as_path()));
-    paths.extend(outputs.osgt.as_deref());
-    crate::export::stage::plan_with_inputs(&paths, &outputs.inputs())?;
+    let planned = run.plan(settings)?;
     let t = cheapest(
         &[sky],
         settings.display(),
@@ -492,12 +487,12 @@ pub fn write_dome(
     .ok_or_else(|| not_met(bound, "this sky"))?;
     let mut settings = *settings;
     settings.dome = *t.mesh.spec();
-    let report = super::dome::generate_on(
+    let report = super::dome::write_planned(
         sky,
         Some(&t.mesh),
         &settings,
-        path,
-        outputs,
+        run,
+        &planned,
         &extras(bound, &t),
     )?;
     Ok((t, report))

@@ -4,7 +4,7 @@
 //! - **Keyframes** are the sequence's frames the model can make (the sun within its
 //!   domain), or every frame with `night` (frames beyond it become natural night-sky
 //!   domes, as in the frame folder). Their colours are baked exactly as the frame files'
-//!   (the same [`generate::bake`]), so base + displacement reproduces each frame's
+//!   (the same [`assemble`]), so base + displacement reproduces each frame's
 //!   `COLOR_0`.
 //! - **Time axis**: keyframe k plays at t_k = rate × (UTC_k − UTC_0) / 3600 s, where
 //!   rate is `rate_s_per_hour` (seconds of animation per hour of sky time) and UTC_0 the
@@ -31,7 +31,8 @@ use crate::error::{Error, Parameter, ParameterError};
 use crate::export::glb::animated::{self, AnimatedContent, MorphEncoding, SunKeyframes};
 use crate::export::glb::{self, sun::rotation_toward, SunLightContent};
 use crate::export::stage::{self, Transaction};
-use crate::pipeline::dome::{self as generate, DomeSettings, SunLightNode};
+use crate::pipeline::assemble::{assemble, Assembled, Parts};
+use crate::pipeline::dome::{DomeSettings, SunLightNode};
 use crate::sky::{Model, ModelKind, SkyModel};
 use crate::solar;
 use rayon::prelude::*;
@@ -221,11 +222,12 @@ pub fn write_animation(
             .map(|(k, sun)| -> Result<Keyframe, Error> {
                 let sky = sky_or_night(model, sun, options.night)?
                     .expect("keyframe_frames keeps only frames with a sky");
-                let baked = generate::bake(sky.as_ref(), mesh, settings)?;
-                let light = match options.sun_light {
-                    true => SunLightNode::of(sky.as_ref())?,
-                    false => None,
+                let parts = Parts {
+                    sun_light: options.sun_light,
+                    ..Parts::default()
                 };
+                let Assembled { baked, light, .. } =
+                    assemble(sky.as_ref(), mesh, settings, &parts, serde_json::Map::new())?;
                 let direction = sky.sun().direction();
                 let sky_name = sky.name();
                 Ok(Keyframe {

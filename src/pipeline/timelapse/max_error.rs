@@ -115,14 +115,9 @@ pub fn choose_sequence_mesh(
         }
     }
     let sky_of = |i: usize| -> Result<Box<dyn SkyModel>, Error> {
-        Ok(match frame_sky(model, &suns[i])? {
-            Some(sky) => sky,
-            None => Box::new(night_sky(model, &suns[i])),
-        })
+        Ok(sky_or_night_always(model, &suns[i])?)
     };
-    let direction = |i: usize| {
-        sun_from_degrees(suns[i].zenith_deg.clamp(0.0, 180.0), suns[i].azimuth_deg).direction()
-    };
+    let direction = |i: usize| apparent_sun(&suns[i]).direction();
     let far = |i: usize, from: &[usize], deg: f64| {
         from.iter()
             .all(|&j| crate::frame::angle_between(direction(i), direction(j)) >= deg.to_radians())

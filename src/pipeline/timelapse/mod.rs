@@ -36,16 +36,15 @@
 //!   complete manifest), or be copied into one, and a final `resume` run over the merged
 //!   folder renders nothing and writes the complete manifest.
 
-use crate::bake::sun_disc::DiscOverlay;
 use crate::error::{Error, Parameter, ParameterError};
 use crate::export::glb;
 use crate::export::lock::{FolderLock, Mode};
 use crate::export::stage::{self, Transaction};
 use crate::geometry::dome::DomeMesh;
+use crate::pipeline::assemble::{assemble, Parts};
 use crate::pipeline::dome::{self as generate, DomeSettings};
 use crate::sky::{sun_from_degrees, Model, ModelKind, SkyModel};
 use crate::solar::{self, Observer, UtcDateTime};
-use crate::sun::SkySun;
 use rayon::prelude::*;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -190,15 +189,12 @@ pub fn frame_sky(
     if !in_domain(model.kind(), sun) {
         return Ok(None);
     }
-    model
-        .sky(sun_from_degrees(sun.zenith_deg.max(0.0), sun.azimuth_deg))
-        .map(Some)
+    model.sky(apparent_sun(sun)).map(Some)
 }
 
 /// Whether the model can make the sky of this sun ([`frame_sky`] gives Some).
 pub fn in_domain(kind: ModelKind, sun: &solar::SolarPosition) -> bool {
-    let zenith = sun_from_degrees(sun.zenith_deg.max(0.0), sun.azimuth_deg);
-    zenith.zenith <= kind.domain().sun_zenith.max
+    apparent_sun(sun).zenith <= kind.domain().sun_zenith.max
 }
 
 /// Renders (this shard of) a sequence into `options.out_dir` and writes the manifest.
@@ -259,12 +255,25 @@ pub fn sky_or_night(
     })
 }
 
+/// The sky of a frame with the night fallback: the model's, or the natural night sky of
+/// `--night` beyond the model's domain (a frame whose file is being checked, or a
+/// sequence that has a dome for every frame).
+pub(crate) fn sky_or_night_always(
+    model: &Model,
+    sun: &solar::SolarPosition,
+) -> Result<Box<dyn SkyModel>, ParameterError> {
+    Ok(sky_or_night(model, sun, true)?.expect("the night sky covers every frame"))
+}
+
 /// The natural night sky of a frame beyond the model's domain (as `--night` writes it).
 pub(crate) fn night_sky(model: &Model, sun: &solar::SolarPosition) -> crate::sky::night::NightSky {
-    crate::sky::night::NightSky::new(
-        sun_from_degrees(sun.zenith_deg.clamp(0.0, 180.0), sun.azimuth_deg),
-        model.conditions().turbidity,
-    )
+    crate::sky::night::NightSky::new(apparent_sun(sun), model.conditions().turbidity)
+}
+
+/// The sun of a frame as the models take it: SPA's apparent zenith angle (clamped to
+/// 0° … 180°: its refraction formula gives −3e-5° right at the zenith) and azimuth.
+pub(crate) fn apparent_sun(sun: &solar::SolarPosition) -> crate::frame::SkyAngles {
+    sun_from_degrees(sun.zenith_deg.clamp(0.0, 180.0), sun.azimuth_deg)
 }
 
 /// A rayon pool of `threads` threads (0 = all cores).
@@ -483,10 +492,7 @@ fn run_with(
             continue;
         };
         let sun = &suns[frame.index];
-        let sky: Box<dyn SkyModel> = match frame_sky(model, sun)? {
-            Some(sky) => sky,
-            None => Box::new(night_sky(model, sun)),
-        };
+        let sky = sky_or_night_always(model, sun)?;
         let extras = extras_of(frame, sun, sky.as_ref());
         let old = recorded.get(name).map(String::as_str);
         if let Some(h) = is_valid_frame(&bytes, &extras, mesh.vertex_count(), old) {
@@ -559,7 +565,7 @@ fn run_with(
 }
 
 /// One frame's file: the dome of `sky` on `mesh` with the disc and light `options`
-/// ask for, its BIN chunk's SHA-256 recorded in `extras`.
+/// ask for ([`assemble`]), its BIN chunk's SHA-256 recorded in `extras`.
 fn encode_frame(
     sky: &dyn SkyModel,
     mesh: &DomeMesh,
@@ -568,47 +574,25 @@ fn encode_frame(
     extras: &mut serde_json::Map<String, serde_json::Value>,
     target: &stage::Target,
 ) -> Result<Vec<u8>, Error> {
-    let sun = if options.sun_disc || options.sun_light {
-        SkySun::of(sky)?
-    } else {
-        None
+    let parts = Parts {
+        sun_light: options.sun_light,
+        sun_disc: options.sun_disc,
+        terrain: None,
     };
-    let overlay = match (&sun, options.sun_disc) {
-        (Some(s), true) => Some(DiscOverlay::new(s)),
-        _ => None,
-    };
-    let baked = generate::bake_with_disc(sky, mesh, settings, overlay.as_ref())?;
-    if let Some(hdr) = generate::hdr_extras(&baked) {
-        extras.insert("hdr".into(), hdr);
-    }
-    if let (Some(s), true) = (&sun, options.sun_disc) {
-        extras.insert("sun_disc".into(), generate::disc_extras(s));
-    }
-    let light = match (&sun, options.sun_light) {
-        (Some(s), true) => Some(generate::SunLightNode::from_sun(sky, s)),
-        _ => None,
-    };
-    let disc_node = match (&sun, options.sun_disc, &baked.colours) {
-        (Some(s), true, Some(_)) => Some(generate::BakedDisc::new(sky, s, settings)),
-        _ => None,
-    };
+    let mut dome = assemble(sky, mesh, settings, &parts, std::mem::take(extras))?;
     // The BIN chunk does not depend on the extras: build it once, hash it, record the
     // hash in the extras, then pack the file.
-    let mut encoded = {
-        let mut content = generate::content(mesh, &baked, settings, extras);
-        content.sun_light = light.as_ref().map(|l| l.content());
-        content.sun_disc = disc_node.as_ref().map(|d| d.content());
-        glb::encode_parts(&content).map_err(Error::Encode)?
-    };
-    extras.insert(BIN_HASH_KEY.into(), sha256_hex(encoded.bin()).into());
-    encoded.set_mesh_extras(extras).map_err(Error::Encode)?;
+    let mut encoded = glb::encode_parts(&dome.content()).map_err(Error::Encode)?;
+    dome.extras
+        .insert(BIN_HASH_KEY.into(), sha256_hex(encoded.bin()).into());
+    encoded
+        .set_mesh_extras(&dome.extras)
+        .map_err(Error::Encode)?;
     let bytes = encoded.to_glb().map_err(Error::Encode)?;
-    let mut content = generate::content(mesh, &baked, settings, extras);
-    content.sun_light = light.as_ref().map(|l| l.content());
-    content.sun_disc = disc_node.as_ref().map(|d| d.content());
-    glb::verify(&bytes, &content).map_err(|why| Error::Verification {
+    glb::verify(&bytes, &dome.content()).map_err(|why| Error::Verification {
         path: target.given.clone(),
         why,
     })?;
+    *extras = std::mem::take(&mut dome.extras);
     Ok(bytes)
 }

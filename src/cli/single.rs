@@ -1,0 +1,142 @@
+//! One dome: its memory pre-flight, its run and the one output line.
+
+use super::{Args, ModelPlan};
+use domegen::geometry::terrain::{TerrainError, TerrainSource};
+use domegen::pipeline::budget::Estimate;
+use domegen::pipeline::dome::{self as generate, DomeSettings, TerrainRequest};
+use domegen::pipeline::outputs::{EnvironmentOutput, PreviewOutput, Run};
+use domegen::{Error, Parameter, ParameterError};
+
+/// The memory estimate of one dome and the extra outputs asked for.
+pub(super) fn estimate(
+    settings: &DomeSettings,
+    model: &ModelPlan,
+    environment: Option<&EnvironmentOutput>,
+    preview: Option<&PreviewOutput>,
+    terrain: Option<&TerrainRequest>,
+) -> Estimate {
+    let mut est = Estimate::default();
+    use domegen::pipeline::budget as b;
+    let v = settings.dome.vertex_count();
+    est.add(format!("dome {v} vertices"), v * b::DOME_BYTES_PER_VERTEX);
+    if let Some(t) = settings.texture {
+        let n = t.width() as u64 * t.height() as u64;
+        est.add(
+            format!("texture {}x{}", t.width(), t.height()),
+            n * b::TEXTURE_BYTES_PER_TEXEL,
+        );
+    }
+    if let Some(e) = environment {
+        let n = e.spec.width() as u64 * e.spec.height() as u64;
+        est.add(
+            format!("environment map {}x{}", e.spec.width(), e.spec.height()),
+            n * b::ENVIRONMENT_BYTES_PER_PIXEL,
+        );
+    }
+    if let Some(p) = preview {
+        est.add(
+            format!("preview {0}x{0}", p.side),
+            p.side as u64 * p.side as u64 * b::PREVIEW_BYTES_PER_PIXEL,
+        );
+    }
+    if let Some(TerrainSource::Procedural { samples, .. }) = terrain.map(|t| t.spec.source()) {
+        let n = *samples as u64 * *samples as u64;
+        est.add(
+            format!("terrain {samples}x{samples}"),
+            n * b::TERRAIN_BYTES_PER_SAMPLE,
+        );
+    }
+    model.add_tables(&mut est, 1, "");
+    est
+}
+
+/// Writes one dome and its extra outputs; returns the one output line.
+pub(super) fn run_single(args: &Args) -> Result<String, Error> {
+    if let Some(bound) = args.max_error {
+        return run_max_error(args, bound);
+    }
+    let derived_eye = args
+        .run
+        .parts
+        .terrain
+        .as_ref()
+        .is_some_and(|t| t.eye.is_none());
+    let r = generate::generate_with(args.sky.as_ref(), &args.settings, &args.run)
+    .map_err(|e| {
+        // The eye was derived, not typed: say so, and from what.
+        let p = match e {
+            Error::Parameter(p) | Error::Terrain(TerrainError::Parameter(p))
+                if derived_eye && p.parameter == Parameter::Eye =>
+            {
+                p
+            }
+            other => return other,
+        };
+        Error::Parameter(ParameterError {
+            value: format!(
+                "(not given; its default, 1.7 m above the terrain's centre with --radius {}, is {})",
+                domegen::error::shown(args.settings.dome.radius_m()),
+                p.value
+            ),
+            ..p
+        })
+    })?;
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+    let what = match r.texture {
+        Some((w, h)) => format!("{w}x{h} texture, "),
+        None => String::new(),
+    };
+    let preview = also_written(&args.run);
+    Ok(format!(
+        "wrote {}: {} vertices, {} triangles, {what}{} bytes in {:.1} ms (tessellate {:.1}, evaluate {:.1}, encode {:.1}, verify {:.1} ms){preview}",
+        r.path.display(),
+        r.vertices,
+        r.triangles,
+        r.bytes,
+        ms(r.timings.total()),
+        ms(r.timings.tessellate),
+        ms(r.timings.evaluate),
+        ms(r.timings.encode),
+        ms(r.timings.verify),
+    ))
+}
+
+/// The extra outputs of the one output line (", preview sky.png, ...").
+fn also_written(run: &Run) -> String {
+    let mut also = String::new();
+    for o in run.outputs.iter().filter(|o| !o.is_dome()) {
+        also += &format!(", {} {}", o.kind(), o.path().display());
+    }
+    if run.parts.terrain.is_some() {
+        also += ", with terrain";
+    }
+    also
+}
+
+fn run_max_error(
+    args: &Args,
+    bound: domegen::pipeline::max_error::MaxError,
+) -> Result<String, Error> {
+    let t0 = std::time::Instant::now();
+    let (t, report) = domegen::pipeline::max_error::write_dome(
+        args.sky.as_ref(),
+        &args.settings,
+        bound,
+        &args.run,
+    )?;
+    Ok(format!(
+        "wrote {}: {} vertices ({} segments x {} rings), {} bytes in {:.0} ms; max ΔE00 {:.3} (bound {}), mean {:.3} over {} probes, {} candidates judged{}",
+        report.path.display(),
+        t.mesh.vertex_count(),
+        t.mesh.spec().segments(),
+        t.mesh.spec().rings(),
+        report.bytes,
+        t0.elapsed().as_secs_f64() * 1e3,
+        t.achieved.max_delta_e00,
+        bound.get(),
+        t.achieved.mean_delta_e00,
+        t.probes,
+        t.candidates,
+        also_written(&args.run)
+    ))
+}

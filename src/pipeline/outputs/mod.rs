@@ -1,0 +1,126 @@
+//! Outputs as data: one [`Output`] per file format a dome is written to, each in its own
+//! file, knowing its path, what it refuses, how its content is made from the
+//! [`Assembled`] dome and how it is encoded, staged and verified. A [`Run`] is a list
+//! of them and the parts the `.glb` holds; [`super::dome::generate_on`] plans every
+//! path once and walks the list.
+//!
+//! Adding a format is its own file here, its `mod` line below, and the flag that pushes
+//! it onto a [`Run`].
+
+mod environment;
+mod glb;
+mod osgt;
+mod preview;
+
+pub use environment::EnvironmentOutput;
+pub use glb::GlbOutput;
+pub use osgt::OsgtOutput;
+pub use preview::PreviewOutput;
+
+use super::assemble::{Assembled, Parts};
+use super::settings::DomeSettings;
+use crate::error::Error;
+use crate::export::stage::{self, Target, Transaction};
+use std::path::Path;
+use std::time::Duration;
+
+/// What staging one output took.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Staged {
+    /// The file's size in bytes.
+    pub bytes: usize,
+    /// Making and encoding its content.
+    pub encode: Duration,
+    /// Staging it: writing, reading back, verifying.
+    pub verify: Duration,
+}
+
+/// One file of a run.
+pub trait Output: std::fmt::Debug + Send + Sync {
+    /// What the file is, for messages and summaries ("dome", "preview", …).
+    fn kind(&self) -> &'static str;
+    /// Where it goes.
+    fn path(&self) -> &Path;
+    /// Whether this is the dome's `.glb` (the file a [`super::dome::Report`] is about).
+    fn is_dome(&self) -> bool {
+        false
+    }
+    /// Refuses what this output cannot carry with these settings and parts.
+    fn refuse(&self, _settings: &DomeSettings, _parts: &Parts) -> Result<(), Error> {
+        Ok(())
+    }
+    /// Makes the content from `dome`, encodes it and stages it in `tx` at `target` with
+    /// its read-back check.
+    fn stage(
+        &self,
+        dome: &Assembled<'_>,
+        tx: &mut Transaction,
+        target: &Target,
+    ) -> Result<Staged, Error>;
+}
+
+/// A run: the files to write and what the dome holds beside the sky.
+#[derive(Debug, Default)]
+pub struct Run {
+    /// The files, staged in this order and committed together.
+    pub outputs: Vec<Box<dyn Output>>,
+    /// Terrain, sun light and sun disc.
+    pub parts: Parts,
+}
+
+impl Run {
+    /// The run that writes the dome's `.glb` at `path` alone.
+    pub fn dome(path: impl Into<std::path::PathBuf>) -> Self {
+        Self::default().with(GlbOutput::new(path))
+    }
+
+    /// This run with `output` added.
+    pub fn with(mut self, output: impl Output + 'static) -> Self {
+        self.outputs.push(Box::new(output));
+        self
+    }
+
+    /// This run with `parts` in its dome.
+    pub fn with_parts(self, parts: Parts) -> Self {
+        Self { parts, ..self }
+    }
+
+    /// Every output's path, in order.
+    pub fn paths(&self) -> Vec<&Path> {
+        self.outputs.iter().map(|o| o.path()).collect()
+    }
+
+    /// The dome's `.glb` output, when the run has one.
+    pub fn dome_output(&self) -> Option<&dyn Output> {
+        self.outputs.iter().find(|o| o.is_dome()).map(|o| &**o)
+    }
+
+    /// The files the run reads, with what reads them: no output may replace one
+    /// ([`stage::check_inputs`]).
+    pub fn inputs(&self) -> Vec<(&'static str, &Path)> {
+        match self.parts.terrain.as_ref().map(|t| t.spec.source()) {
+            Some(crate::geometry::terrain::TerrainSource::Heightmap(p)) => {
+                vec![("heightmap", p.as_path())]
+            }
+            _ => Vec::new(),
+        }
+    }
+
+    /// Checks the settings and parts, every output's refusals, then every path at once
+    /// ([`stage::plan_with_inputs`]): one target per output, in order.
+    pub fn plan(&self, settings: &DomeSettings) -> Result<Vec<Target>, Error> {
+        self.parts.check(settings)?;
+        for o in &self.outputs {
+            o.refuse(settings, &self.parts)?;
+        }
+        if self.outputs.is_empty() {
+            return Err(Error::Encode("a run needs at least one output".into()));
+        }
+        stage::plan_with_inputs(&self.paths(), &self.inputs())
+    }
+}
+
+/// The encode error of a format whose encoder reports its own error type.
+fn encode_error(e: impl std::fmt::Display) -> Error {
+    Error::Encode(e.to_string())
+}
