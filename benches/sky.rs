@@ -171,6 +171,7 @@ fn bench_preview(c: &mut Criterion) {
         TextureSpec::new(2048, 512).unwrap(),
         Tonemap::Seed,
         Precision::F32,
+        None,
     );
     let source = PreviewSource::Texture(&texture);
     let chart = render_sky_chart(source, SIDE).unwrap();

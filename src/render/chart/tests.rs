@@ -195,7 +195,7 @@ fn texture_chart_equals_the_per_pixel_lookup() {
     });
     let baked = |w, h| {
         let spec = TextureSpec::new(w, h).unwrap();
-        bake_texture(&sky, spec, Tonemap::Seed, Precision::F32)
+        bake_texture(&sky, spec, Tonemap::Seed, Precision::F32, None)
     };
     for (label, texture) in [
         ("noise 37×11", noise),
