@@ -124,3 +124,60 @@ impl Run {
 fn encode_error(e: impl std::fmt::Display) -> Error {
     Error::Encode(e.to_string())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bake::{ColourEncoding, Precision, TextureSpec};
+    use crate::colour::Tonemap;
+    use crate::geometry::dome::DomeSpec;
+
+    fn settings(texture: bool) -> DomeSettings {
+        DomeSettings {
+            dome: DomeSpec::new(8, None, 500.0, texture).unwrap(),
+            texture: texture.then(|| TextureSpec::new(16, 8).unwrap()),
+            colour_encoding: ColourEncoding::Float,
+            tonemap: Tonemap::Seed,
+            exposure_ev: 0.0,
+            precision: Precision::F32,
+        }
+    }
+
+    #[test]
+    fn a_run_plans_one_target_per_output_in_its_order() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let run = Run::dome(d.join("a.glb"))
+            .with(OsgtOutput {
+                path: d.join("s.osgt"),
+            })
+            .with(PreviewOutput {
+                path: d.join("p.png"),
+                side: 16,
+            });
+        let targets = run.plan(&settings(false)).unwrap();
+        let given: Vec<&Path> = targets.iter().map(|t| t.given.as_path()).collect();
+        assert_eq!(
+            given,
+            [d.join("a.glb"), d.join("s.osgt"), d.join("p.png")]
+                .iter()
+                .map(|p| p.as_path())
+                .collect::<Vec<_>>()
+        );
+        assert_eq!(run.dome_output().unwrap().path(), d.join("a.glb"));
+    }
+
+    #[test]
+    fn an_output_refusal_comes_before_the_path_checks() {
+        let dir = tempfile::tempdir().unwrap();
+        // The same path twice would be refused by the plan; the .osgt's refusal of a
+        // texture is said first.
+        let p = dir.path().join("a.glb");
+        let run = Run::dome(&p).with(OsgtOutput { path: p.clone() });
+        let e = run.plan(&settings(true)).unwrap_err().to_string();
+        assert!(e.contains("carries vertex colours"), "{e}");
+        let e = run.plan(&settings(false)).unwrap_err().to_string();
+        assert!(e.contains("names the same file"), "{e}");
+        assert!(Run::default().plan(&settings(false)).is_err());
+    }
+}
