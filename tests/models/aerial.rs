@@ -513,7 +513,7 @@ fn sky_irradiance_matches_the_environment_maps_ground() {
     for (t, zenith, azimuth) in [(2.0, 10.0, 30.0), (3.0, 45.0, 180.0), (8.0, 85.0, 250.0)] {
         let sky = sky(t, zenith, azimuth);
         let spec = EnvironmentSpec::new(1024, 1.0, 0.0).unwrap();
-        let (_, ground) = bake_environment(&sky, spec, Precision::F64);
+        let (_, ground) = bake_environment(&sky, spec, Precision::F64, None);
         let ours = Daylight::new(&sky).sky_irradiance();
         for c in 0..3 {
             let theirs = PI * ground[c] as f64;
