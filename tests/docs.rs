@@ -1345,3 +1345,84 @@ fn the_rules_read_what_they_should() {
     }
     assert!(!defs.iter().any(|(_, n)| n == "e"));
 }
+
+/// The options of one `--help` text: each option's first line (e.g. `--sun <THETA,PHI>`)
+/// with its default (`[default: …]`) and its "Range: …" sentence, if any.
+fn help_options(text: &str) -> Vec<(String, Option<String>, Option<String>)> {
+    let mut options: Vec<(String, String)> = Vec::new();
+    let mut inside = false;
+    for line in text.lines() {
+        if line == "Options:" {
+            inside = true;
+            continue;
+        }
+        if !inside {
+            continue;
+        }
+        if !line.is_empty() && !line.starts_with(' ') {
+            break;
+        }
+        let t = line.trim();
+        if line.starts_with("  -") || line.starts_with("      --") {
+            options.push((t.to_string(), String::new()));
+        } else if let Some((_, body)) = options.last_mut() {
+            body.push(' ');
+            body.push_str(t);
+        }
+    }
+    options
+        .into_iter()
+        .map(|(head, body)| {
+            let body = body.split_whitespace().collect::<Vec<_>>().join(" ");
+            let default = body
+                .split("[default: ")
+                .nth(1)
+                .and_then(|d| d.split(']').next())
+                .map(str::to_string);
+            let range = body
+                .split("Range: ")
+                .nth(1)
+                .map(|r| r.split(" [default:").next().unwrap_or(r).trim().to_string());
+            (head, default, range)
+        })
+        .collect()
+}
+
+/// docs/cli.md covers every option of both commands: a table row that starts with the
+/// option's line as `--help` prints it, with the same default and the same range.
+#[test]
+fn the_cli_reference_lists_every_flag_with_its_default_and_range() {
+    let reference = read("docs/cli.md");
+    let rows: Vec<&str> = reference.lines().filter(|l| l.starts_with("| `")).collect();
+    let (_, texts) = help();
+    let (mut checked, mut failures) = (0, Vec::new());
+    for (command, text) in &texts {
+        for (head, default, range) in help_options(text) {
+            checked += 1;
+            let cell = format!("| `{}` |", head.replace('|', "\\|"));
+            let Some(row) = rows.iter().find(|r| r.starts_with(&cell)) else {
+                failures.push(format!("{command}: {head} has no row in docs/cli.md"));
+                continue;
+            };
+            let shown = default
+                .as_ref()
+                .map_or("—".to_string(), |d| format!("`{d}`"));
+            if !row[cell.len()..].trim_start().starts_with(&shown) {
+                failures.push(format!(
+                    "{command}: {head}: the default is {shown} in --help"
+                ));
+            }
+            if let Some(r) = range.filter(|r| !row.contains(r.as_str())) {
+                failures.push(format!(
+                    "{command}: {head}: docs/cli.md lacks the range {r}"
+                ));
+            }
+        }
+    }
+    finish(
+        "docs/cli.md",
+        &format!("{checked} options of both commands checked against --help"),
+        &failures,
+    );
+    assert!(checked > 60, "{checked} options found in --help");
+}
