@@ -18,6 +18,7 @@ use domegen::solar::{Observer, UtcDateTime};
 use domegen::{Error, Parameter, ParameterError};
 
 mod flags;
+mod models;
 mod ranges;
 mod sequence;
 mod single;
@@ -28,6 +29,7 @@ use single::run_single;
 use terrain::{terrain_request, terrain_usage};
 
 use flags::*;
+use models::{model_flag_name, refuse_idle_flags, MODEL_INPUTS};
 
 /// Validated arguments of one dome.
 #[derive(Debug)]
@@ -38,6 +40,10 @@ pub struct Args {
     pub run: Run,
     /// `--max-error`: search the tessellation for this bound.
     pub max_error: Option<domegen::pipeline::max_error::MaxError>,
+    /// When validation began: the output line states the whole run's time from here.
+    pub started: std::time::Instant,
+    /// Building the model's tables and the sky of this sun.
+    pub sky_time: std::time::Duration,
 }
 
 /// Validated arguments of a time-lapse sequence.
@@ -53,6 +59,10 @@ pub struct TimelapseArgs {
     pub animate: Option<timelapse::animate::AnimateOptions>,
     /// `--max-error`: one mesh for every frame, searched for this bound.
     pub max_error: Option<domegen::pipeline::max_error::MaxError>,
+    /// When validation began: the output lines state the whole run's time from here.
+    pub started: std::time::Instant,
+    /// Building the model's tables (once for the whole sequence).
+    pub tables_time: std::time::Duration,
 }
 
 /// What to run.
@@ -138,70 +148,6 @@ pub fn usage(e: &ParameterError) -> String {
 /// Whether the user typed `id` (rather than clap filling in its default).
 fn typed(m: &clap::ArgMatches, id: &str) -> bool {
     m.value_source(id) == Some(clap::parser::ValueSource::CommandLine)
-}
-
-/// The flags that set a model input, by the [`Parameter`] a model's `Domain` lists and
-/// the clap id of the flag. A model whose domain does not list a parameter does not
-/// read it, so its flag is refused there.
-const MODEL_INPUTS: [(Parameter, &str); 5] = [
-    (Parameter::Turbidity, "turbidity"),
-    (Parameter::GroundAlbedo, "ground_albedo"),
-    (Parameter::Altitude, "altitude"),
-    (Parameter::Ozone, "ozone"),
-    (Parameter::ScatteringOrders, "scattering_orders"),
-];
-
-/// The physical model's settings that are not bounded inputs (presets and knobs).
-const PHYSICAL_SETTINGS: [&str; 2] = ["quality", "knobs"];
-
-/// The `--model` names of the models that read `parameter`, as "--model a or b".
-fn models_using(parameter: Parameter) -> String {
-    let names: Vec<String> = ModelKind::ALL
-        .iter()
-        .filter(|k| k.domain().uses(parameter))
-        .map(|&k| model_flag_name(k))
-        .collect();
-    format!("--model {}", names.join(" or "))
-}
-
-/// Refuses flags that would do nothing, naming what they need.
-fn refuse_idle_flags(m: &clap::ArgMatches, dome: &DomeFlags, env: bool) -> Result<(), String> {
-    let model = dome.model.kind();
-    let name = value_name(dome.model);
-    if typed(m, "color_format") && dome.texture.is_some() {
-        return Err("--color-format has no effect with --texture: the texture replaces COLOR_0; leave one of them out".into());
-    }
-    for (parameter, id) in MODEL_INPUTS {
-        if !typed(m, id) || model.domain().uses(parameter) {
-            continue;
-        }
-        // Without the model, the ground albedo still lights an environment map's ground.
-        if parameter == Parameter::GroundAlbedo {
-            if env {
-                continue;
-            }
-            return Err(format!(
-                "{} has no effect with --model {name}: it needs --env (the map's ground) or {}",
-                flag(parameter),
-                models_using(parameter)
-            ));
-        }
-        return Err(format!(
-            "{} has no effect with --model {name}: it needs {}",
-            flag(parameter),
-            models_using(parameter)
-        ));
-    }
-    if model != ModelKind::Physical {
-        for id in PHYSICAL_SETTINGS {
-            if typed(m, id) {
-                return Err(format!(
-                    "--{id} has no effect with --model {name}: it needs --model physical"
-                ));
-            }
-        }
-    }
-    Ok(())
 }
 
 /// Checks an output's extension (case-insensitive).
@@ -306,39 +252,6 @@ fn parse_texture(s: &str) -> Result<(u32, u32), String> {
     }
 }
 
-impl ModelName {
-    /// The library's model.
-    fn kind(self) -> ModelKind {
-        match self {
-            ModelName::Preetham => ModelKind::Preetham1999,
-            ModelName::HosekWilkie => ModelKind::HosekWilkie2012,
-            ModelName::Physical => ModelKind::Physical,
-        }
-    }
-
-    /// The `--model` name of a library model.
-    fn of(kind: ModelKind) -> Self {
-        match kind {
-            ModelKind::Preetham1999 => ModelName::Preetham,
-            ModelKind::HosekWilkie2012 => ModelName::HosekWilkie,
-            ModelKind::Physical => ModelName::Physical,
-        }
-    }
-}
-
-/// The name clap shows for a value of a `ValueEnum` flag.
-fn value_name<T: clap::ValueEnum>(value: T) -> String {
-    value
-        .to_possible_value()
-        .map(|v| v.get_name().to_string())
-        .unwrap_or_default()
-}
-
-/// The `--model` name of a library model.
-fn model_flag_name(kind: ModelKind) -> String {
-    value_name(ModelName::of(kind))
-}
-
 /// The model to build once the run is accepted: its kind and checked conditions.
 #[derive(Debug, Clone, Copy)]
 struct ModelPlan {
@@ -435,10 +348,11 @@ fn dome_settings(
 }
 
 fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
+    let started = std::time::Instant::now();
     match raw.command {
         Some(Command::Timelapse(t)) => {
             let sub = m.subcommand_matches("timelapse").unwrap_or(m);
-            return validate_timelapse(t, sub).map(|a| Job::Timelapse(Box::new(a)));
+            return validate_timelapse(t, sub, started).map(|a| Job::Timelapse(Box::new(a)));
         }
         Some(Command::Completions { shell }) => return Ok(Job::Print(completions(shell))),
         Some(Command::Man { command }) => return man_page(command.as_deref()).map(Job::Print),
@@ -545,7 +459,9 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
         .transpose()
         .map_err(|e| usage(&e))?;
     check_memory(&est, memory_limit(&raw.dome.max_memory)?)?;
+    let t = std::time::Instant::now();
     let sky = model.build()?.sky(sun).map_err(|e| usage(&e))?;
+    let sky_time = t.elapsed();
     // The run: the .glb, then each extra file asked for, in the order they are staged.
     let mut outputs: Vec<Box<dyn Output>> = vec![Box::new(GlbOutput::new(raw.output))];
     outputs.extend(preview.map(|p| Box::new(p) as Box<dyn Output>));
@@ -567,6 +483,8 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
         settings,
         max_error,
         run,
+        started,
+        sky_time,
     })))
 }
 

@@ -32,6 +32,7 @@ pub(super) fn parse_shard(s: &str) -> Result<(usize, usize), String> {
 pub(super) fn validate_timelapse(
     t: TimelapseFlags,
     m: &clap::ArgMatches,
+    started: std::time::Instant,
 ) -> Result<TimelapseArgs, String> {
     refuse_idle_flags(m, &t.dome, false)?;
     let max_error = t
@@ -127,7 +128,9 @@ pub(super) fn validate_timelapse(
     }
     check_memory(&est, memory_limit(&t.dome.max_memory)?)?;
     let animate = animate.map(|(a, _)| a);
+    let tables = std::time::Instant::now();
     let model = model.build()?;
+    let tables_time = tables.elapsed();
     let write_frames = animate.is_none() || typed(m, "out_dir");
     if animate.is_some() && !write_frames && t.resume {
         return Err("--resume keeps frames in --out-dir, and --animate alone writes no frames: add --out-dir DIR to write (and resume) the frame folder too".into());
@@ -175,6 +178,8 @@ pub(super) fn validate_timelapse(
             overwrite: t.overwrite,
         },
         write_frames,
+        started,
+        tables_time,
         animate,
         max_error,
     })
@@ -282,13 +287,14 @@ pub(super) fn run_timelapse(t: &TimelapseArgs) -> Result<String, Error> {
             chosen.as_ref(),
         )?;
         let mut line = format!(
-            "wrote {} ({} keyframes, {} bytes, {} bytes per keyframe, {} displacements) in {:.2} s",
+            "wrote {} ({}{} keyframes, {} bytes, {} bytes per keyframe, {} displacements) in {:.2} s",
             r.path.display(),
+            tables_shown(t),
             r.frames.len(),
             r.bytes,
             r.bytes_per_keyframe,
             a.morph_encoding.name(),
-            r.elapsed.as_secs_f64()
+            t.started.elapsed().as_secs_f64(),
         );
         if !r.gaps.is_empty() {
             line.push_str(&format!(
@@ -341,14 +347,24 @@ fn run_frames(
         )
     };
     Ok(format!(
-        "wrote {} of {} frames to {} in {:.2} s ({} kept, {} below the horizon, {} left to other shards); manifest {}{chosen}{left}",
+        "wrote {} of {} frames to {} in {:.2} s ({}{} kept, {} below the horizon, {} left to other shards); manifest {}{chosen}{left}",
         r.count(S::Written),
         r.statuses.len(),
         t.options.out_dir.display(),
-        r.elapsed.as_secs_f64(),
+        t.started.elapsed().as_secs_f64(),
+        tables_shown(t),
         r.count(S::Present),
         r.count(S::BelowHorizon) + r.count(S::Night),
         r.count(S::Missing),
         r.manifest.display()
     ))
+}
+
+/// The model tables' share of a sequence's time, when the model builds tables.
+fn tables_shown(t: &TimelapseArgs) -> String {
+    if t.model.kind() == domegen::sky::ModelKind::Physical {
+        format!("model tables {:.2} s; ", t.tables_time.as_secs_f64())
+    } else {
+        String::new()
+    }
 }

@@ -88,12 +88,13 @@ pub(super) fn run_single(args: &Args) -> Result<String, Error> {
     };
     let preview = also_written(&args.run);
     Ok(format!(
-        "wrote {}: {} vertices, {} triangles, {what}{} bytes in {:.1} ms (tessellate {:.1}, evaluate {:.1}, encode {:.1}, verify {:.1} ms){preview}",
+        "wrote {}: {} vertices, {} triangles, {what}{} bytes in {:.1} ms (sky {:.1}, tessellate {:.1}, evaluate {:.1}, encode {:.1}, verify {:.1} ms){preview}",
         r.path.display(),
         r.vertices,
         r.triangles,
         r.bytes,
-        ms(r.timings.total()),
+        ms(args.started.elapsed()),
+        ms(args.sky_time),
         ms(r.timings.tessellate),
         ms(r.timings.evaluate),
         ms(r.timings.encode),
@@ -117,7 +118,6 @@ fn run_max_error(
     args: &Args,
     bound: domegen::pipeline::max_error::MaxError,
 ) -> Result<String, Error> {
-    let t0 = std::time::Instant::now();
     let (t, report) = domegen::pipeline::max_error::write_dome(
         args.sky.as_ref(),
         &args.settings,
@@ -131,7 +131,7 @@ fn run_max_error(
         t.mesh.spec().segments(),
         t.mesh.spec().rings(),
         report.bytes,
-        t0.elapsed().as_secs_f64() * 1e3,
+        args.started.elapsed().as_secs_f64() * 1e3,
         t.achieved.max_delta_e00,
         bound.get(),
         t.achieved.mean_delta_e00,

@@ -371,3 +371,49 @@ fn completions_and_manual_pages() {
     let o = crate::common::domegen(&["completions", "tcsh"], d);
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// The output line states the whole run's time: at least the sum of its parts, the
+/// physical model's tables ("sky") included.
+#[test]
+fn the_output_line_times_the_whole_run_tables_included() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = domegen(
+        &[
+            "--model",
+            "physical",
+            "--quality",
+            "draft",
+            "--sun",
+            "60,90",
+            "x.glb",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let line = String::from_utf8(out.stdout).unwrap();
+    let number = |after: &str| -> f64 {
+        let rest = &line[line
+            .find(after)
+            .unwrap_or_else(|| panic!("{after}: {line}"))
+            + after.len()..];
+        rest.split([' ', ',', ')'])
+            .next()
+            .and_then(|n| n.parse().ok())
+            .unwrap_or_else(|| panic!("{after}: {line}"))
+    };
+    let total = number(" bytes in ");
+    let parts: f64 = ["(sky ", "tessellate ", "evaluate ", "encode ", "verify "]
+        .iter()
+        .map(|p| number(p))
+        .sum();
+    assert!(number("(sky ") > 0.0, "the tables take time: {line}");
+    // Each figure is rounded to 0.1 ms.
+    assert!(
+        total + 0.3 >= parts,
+        "the whole {total} ms < its parts {parts} ms: {line}"
+    );
+}
