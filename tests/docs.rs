@@ -1426,3 +1426,32 @@ fn the_cli_reference_lists_every_flag_with_its_default_and_range() {
     );
     assert!(checked > 60, "{checked} options found in --help");
 }
+
+/// README's library example is the body of `examples/library.rs`, which the test suite
+/// builds: every line of the README's `rust` block appears in the example, in order.
+#[test]
+fn the_readme_library_example_is_a_built_example() {
+    let readme = read("README.md");
+    let example = read("examples/library.rs");
+    let block: Vec<&str> = readme
+        .split("```rust\n")
+        .nth(1)
+        .and_then(|rest| rest.split("```").next())
+        .expect("README has a rust block")
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    let mut lines = example.lines().map(str::trim);
+    let missing: Vec<String> = block
+        .iter()
+        .filter(|want| !lines.any(|l| l == **want))
+        .map(|l| format!("not in examples/library.rs (in this order): {l}"))
+        .collect();
+    finish(
+        "README library example",
+        &format!("{} lines checked against examples/library.rs", block.len()),
+        &missing,
+    );
+    assert!(block.len() >= 3, "{block:?}");
+}
