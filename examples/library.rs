@@ -12,12 +12,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = Model::new(ModelKind::HosekWilkie2012, Conditions::default())?;
     let sky = model.sky(sun_from_degrees(30.0, 90.0))?;
     let settings = DomeSettings::default().with_texture(Some(TextureSpec::new(1024, 256)?))?;
-    let report = generate(
-        sky.as_ref(),
-        &settings,
-        "out/library_sky.glb".as_ref(),
-        None,
-    )?;
+    let path = std::path::Path::new("out/library_sky.glb");
+    let report = generate(sky.as_ref(), &settings, path, None)?;
     println!("{} vertices, {} bytes", report.vertices, report.bytes);
     Ok(())
 }

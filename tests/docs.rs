@@ -1350,17 +1350,22 @@ fn the_rules_read_what_they_should() {
 /// with its default (`[default: …]`) and its "Range: …" sentence, if any.
 fn help_options(text: &str) -> Vec<(String, Option<String>, Option<String>)> {
     let mut options: Vec<(String, String)> = Vec::new();
+    // Options are listed under "Options:" and headings such as "Sky model:"; other
+    // sections (usage, arguments, commands, the footer) are not options.
+    let is_heading = |l: &str| {
+        l.strip_suffix(':').is_some_and(|h| {
+            !["Usage", "Arguments", "Commands", "Examples"].contains(&h)
+                && h.chars().all(|c| c.is_alphabetic() || c == ' ' || c == '&')
+        })
+    };
     let mut inside = false;
     for line in text.lines() {
-        if line == "Options:" {
-            inside = true;
+        if !line.is_empty() && !line.starts_with(' ') {
+            inside = is_heading(line);
             continue;
         }
         if !inside {
             continue;
-        }
-        if !line.is_empty() && !line.starts_with(' ') {
-            break;
         }
         let t = line.trim();
         if line.starts_with("  -") || line.starts_with("      --") {

@@ -394,15 +394,11 @@ pub enum Command {
 }
 
 const TIMELAPSE_HELP: &str = "\
-Example: a day at NREL in Golden, Colorado, every 10 minutes:
-  domegen timelapse --lat 39.742476 --lon -105.1786 --elevation 1830 --date 2003-10-17 \\
-    --utc-offset -07:00 --start 06:00 --end 20:00 --step 10m --out-dir out/golden
-
 Frames are out-dir/frame-NNNN.glb (zero-padded, sortable) and out-dir/manifest.json (per
 frame: file, UTC and local time, sun zenith and azimuth in degrees, status). Each frame
 is written to a temporary file, verified and renamed; --resume keeps valid frames;
---shard K/N renders frames K, K+N, ... so machines can split a sequence; a final
---resume run over the merged folder writes the complete manifest.";
+--shard K/N renders every N-th frame from frame-(K-1), so N machines can split a
+sequence; a final --resume run over the merged folder writes the complete manifest.";
 
 /// Flags of `domegen timelapse`.
 #[derive(Debug, clap::Args)]

@@ -18,6 +18,7 @@ use domegen::solar::{Observer, UtcDateTime};
 use domegen::{Error, Parameter, ParameterError};
 
 mod flags;
+mod help;
 mod models;
 mod ranges;
 mod sequence;

@@ -92,12 +92,21 @@ pub fn domains() -> String {
 /// The command line with every range taken from the library.
 pub fn command() -> Command {
     use super::flags::{AFTER_HELP, AFTER_HELP_FRAME};
+    use super::help;
     use clap::CommandFactory;
-    let cmd = with_ranges(super::RawArgs::command()).after_help(format!(
-        "{AFTER_HELP_FRAME}\n\n{}\n\n{AFTER_HELP}",
-        domains()
+    let cmd = help::dome(with_ranges(super::RawArgs::command())).after_help(format!(
+        "{AFTER_HELP_FRAME}\n\n{}\n\n{AFTER_HELP}\n\n{}",
+        domains(),
+        help::DOME_EXAMPLES
     ));
-    cmd.mut_subcommand("timelapse", |t| with_ranges(with_place_ranges(t)))
+    cmd.mut_subcommand("timelapse", |t| {
+        let t = help::timelapse(with_ranges(with_place_ranges(t)));
+        let footer = t
+            .get_after_help()
+            .map(|h| h.to_string())
+            .unwrap_or_default();
+        t.after_help(format!("{footer}\n\n{}", help::TIMELAPSE_EXAMPLES))
+    })
 }
 
 /// Adds the observer's ranges (`domegen::solar::observer`) to the time-lapse's place.
