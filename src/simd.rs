@@ -126,12 +126,10 @@ impl SimdPath {
         }
     }
 
-    /// The default order of preference: the widest path first. (Before the AVX-512
-    /// interleave used compile-time index tables it rebuilt them on every block, and the
-    /// AVX-512 Preetham kernel ran slower than the AVX2 one; since, it is 1.3–1.4× the
-    /// AVX2 path on the Xeon of `examples/throughput.rs`.) [`set_override`] (the CLI's
-    /// `DOMEGEN_SIMD=avx2+fma`) selects AVX2 on CPUs where 512-bit vectors cost more
-    /// than they bring.
+    /// The default order of preference: the widest path first (the AVX-512 Preetham
+    /// kernel runs 1.3–1.4× as fast as the AVX2 one on a Xeon, `examples/throughput.rs`).
+    /// [`set_override`] (the CLI's `DOMEGEN_SIMD=avx2+fma`) selects AVX2 on CPUs where
+    /// 512-bit vectors cost more than they bring.
     pub const PREFERENCE: &'static [SimdPath] = &[
         SimdPath::Avx512,
         SimdPath::Avx2Fma,

@@ -357,7 +357,7 @@ pub struct DomeFlags {
     /// Arithmetic of the sky evaluation: f32 (the vectorised kernel, within 2e-6 of f64
     /// in linear RGB, on the fastest SIMD path the CPU has (avx512, avx2+fma, sse2;
     /// DOMEGEN_SIMD=name takes that path, and is refused if this CPU lacks it),
-    /// recorded as extras.simd) or f64 (the reference path, about 8x slower).
+    /// recorded as extras.simd) or f64 (the reference path, about 12x slower: 124 against 10 ns a direction for Preetham on one core).
     #[arg(long, value_enum, default_value_t = PrecisionName::F32, value_name = "PRECISION")]
     pub precision: PrecisionName,
 }
