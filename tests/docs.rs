@@ -48,6 +48,7 @@ const OTHER_TOOLS_FLAGS: &[(&str, &str)] = &[
     ("--example", "cargo run"),
     ("--test", "cargo test"),
     ("--bench", "cargo bench"),
+    ("--path", "cargo install"),
     ("--nocapture", "the libtest harness, after `cargo test --`"),
     // Chromium's command line, as the browser checks launch it.
     ("--headless", "Chromium, from clients/browser_test.mjs"),
@@ -87,6 +88,9 @@ const OTHER_TOOLS_FLAGS: &[(&str, &str)] = &[
     ("--match", "clients/blender_sky.py"),
     ("--screenshot", "clients/osg_check.sh"),
     ("--self-test", "clients/osg_check.sh"),
+    // Slurm, in README's recipe for a year of frames.
+    ("--array", "sbatch"),
+    ("--dependency", "sbatch"),
     // The numpy references (README.md and clients/README.md quote their command lines).
     ("--sun-elevation", "tests/reference/physical_montecarlo.py"),
 ];
