@@ -33,6 +33,9 @@
 //!   the doc comments under `src/` and the module docs of `examples/` contain no issue
 //!   number, no "the issue", no commit hash, no "before (", no "load average" and no
 //!   "other users of this machine": they describe domegen as it is, for its users.
+//! - **recipes** ([`every_readme_recipe_runs`]): every `domegen …` line of README's
+//!   "Recipes" section runs, exits 0 and prints no warning; `sh` blocks as they are, the
+//!   job scripts in `bash` and `yaml` blocks through bash with the scheduler's variables set.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs;
@@ -1463,4 +1466,184 @@ fn the_readme_library_example_is_a_built_example() {
         &missing,
     );
     assert!(block.len() >= 3, "{block:?}");
+}
+
+/// A command of README's "Recipes" section: the fence's language (`sh` runs as it is;
+/// `bash` and `yaml` are job scripts), the line it starts on, and the command with its
+/// continuation lines (`\` at the end) joined.
+struct Recipe {
+    lang: String,
+    line: usize,
+    command: String,
+}
+
+/// Every line starting with `domegen ` inside a fenced block of README's "## Recipes"
+/// section, continuation lines joined.
+fn readme_recipes() -> Vec<Recipe> {
+    let readme = read("README.md");
+    let mut recipes = Vec::new();
+    let mut in_section = false;
+    let mut fence: Option<String> = None;
+    let mut pending: Option<Recipe> = None;
+    for (i, line) in readme.lines().enumerate() {
+        if fence.is_none() && line.starts_with("## ") {
+            in_section = line == "## Recipes";
+            continue;
+        }
+        if !in_section {
+            continue;
+        }
+        let t = line.trim();
+        if let Some(lang) = t.strip_prefix("```") {
+            fence = match fence {
+                None => Some(lang.trim().to_string()),
+                Some(_) => None,
+            };
+            continue;
+        }
+        let Some(lang) = &fence else {
+            continue;
+        };
+        let (text, continued) = match t.strip_suffix('\\') {
+            Some(head) => (head.trim_end(), true),
+            None => (t, false),
+        };
+        match pending.as_mut() {
+            Some(recipe) => {
+                recipe.command.push(' ');
+                recipe.command.push_str(text);
+            }
+            None if text.starts_with("domegen ") => {
+                pending = Some(Recipe {
+                    lang: lang.clone(),
+                    line: i + 1,
+                    command: text.to_string(),
+                })
+            }
+            None => continue,
+        }
+        if !continued {
+            recipes.extend(pending.take());
+        }
+    }
+    recipes
+}
+
+/// Creates the folders a recipe writes into: the parent of `--out-dir` and of every path
+/// with a file extension (`out/sky.glb`, `"shared/golden/$date"` → `shared/golden`).
+fn make_output_folders(work: &Path, command: &str) {
+    for word in command.split_whitespace() {
+        let word = word.trim_matches(|c| c == '"' || c == '\'');
+        if word.starts_with('-') || !word.contains('/') {
+            continue;
+        }
+        if let Some((parent, _)) = word.rsplit_once('/') {
+            if !parent.contains('$') {
+                fs::create_dir_all(work.join(parent)).unwrap();
+            }
+        }
+    }
+}
+
+/// Every command in README's recipes runs: each exits 0 and prints no warning. `sh`
+/// blocks run as they are, with the built binary for `domegen`. The job scripts (`bash`,
+/// `yaml`) run their `domegen` lines through bash with the scheduler's variables set
+/// (`SLURM_ARRAY_TASK_ID=1`, `JOB_COMPLETION_INDEX=0`, one `date` of the loop) and the
+/// shared folder `/shared/` inside the test's folder.
+#[test]
+fn every_readme_recipe_runs() {
+    let recipes = readme_recipes();
+    let binary = env!("CARGO_BIN_EXE_domegen");
+    let dir = tempfile::tempdir().unwrap();
+    let work = dir.path().join("work");
+    let bin = dir.path().join("bin");
+    fs::create_dir_all(work.join("out")).unwrap();
+    fs::create_dir_all(&bin).unwrap();
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(binary, bin.join("domegen")).unwrap();
+    let path = format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let (mut failures, mut ran) = (Vec::new(), Vec::new());
+    let (mut plain, mut scripts) = (0, 0);
+    let started = std::time::Instant::now();
+    for recipe in &recipes {
+        let place = format!("README.md:{} ({})", recipe.line, recipe.lang);
+        let t0 = std::time::Instant::now();
+        let output = match recipe.lang.as_str() {
+            "sh" => {
+                plain += 1;
+                make_output_folders(&work, &recipe.command);
+                let words: Vec<&str> = recipe.command.split_whitespace().collect();
+                if words.iter().any(|w| w.contains(['$', '"', '\'', '*'])) {
+                    failures.push(format!(
+                        "{place}: a sh recipe is run word by word; put shell syntax in a bash block"
+                    ));
+                    continue;
+                }
+                Command::new(binary)
+                    .args(&words[1..])
+                    .current_dir(&work)
+                    .output()
+            }
+            "bash" | "yaml" if cfg!(unix) => {
+                scripts += 1;
+                let command = recipe.command.replace("/shared/", "shared/");
+                make_output_folders(&work, &command);
+                Command::new("bash")
+                    .args(["-c", &command])
+                    .current_dir(&work)
+                    .env("PATH", &path)
+                    .env("SLURM_ARRAY_TASK_ID", "1")
+                    .env("JOB_COMPLETION_INDEX", "0")
+                    .env("date", "2026-06-21")
+                    .output()
+            }
+            other => {
+                failures.push(format!("{place}: recipes in ```{other} blocks are not run"));
+                continue;
+            }
+        };
+        let output = output.unwrap_or_else(|e| panic!("{place}: cannot start: {e}"));
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        if !output.status.success() {
+            failures.push(format!(
+                "{place}: `{}` exited with {}: {}",
+                recipe.command,
+                output.status,
+                stderr.trim()
+            ));
+        } else if stderr.to_lowercase().contains("warning") {
+            failures.push(format!(
+                "{place}: `{}` printed a warning: {}",
+                recipe.command,
+                stderr.trim()
+            ));
+        }
+        ran.push(format!(
+            "  {place} {:.2} s: {}",
+            t0.elapsed().as_secs_f64(),
+            recipe.command
+        ));
+    }
+    finish(
+        "README recipes",
+        &format!(
+            "{} recipes ran in {:.1} s ({plain} as they are, {scripts} from job scripts):\n{}",
+            ran.len(),
+            started.elapsed().as_secs_f64(),
+            ran.join("\n")
+        ),
+        &failures,
+    );
+    assert!(
+        plain >= 12,
+        "only {plain} sh recipes found in README's Recipes section"
+    );
+    assert!(
+        !cfg!(unix) || scripts >= 3,
+        "only {scripts} job-script recipes found in README's Recipes section"
+    );
 }
