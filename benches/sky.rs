@@ -1,6 +1,6 @@
 //! Criterion benchmarks of what accuracy costs in time: sky evaluation throughput
 //! (f64 reference path versus the f32 kernel), texture bakes with PNG encoding, the
-//! README's one-dome command end to end, and the 512² preview chart of a vertex-coloured
+//! one-dome command of `docs/performance.md` end to end, and the 512² preview chart of a vertex-coloured
 //! and of a textured dome. Inputs are fixed (no randomness); each
 //! benchmark checks its output before timing it.
 //!

@@ -26,7 +26,7 @@
 //!
 //! With the machine this loaded, wall times are 2–3× what the CPU times imply for two
 //! free cores (≈ 60 ms for the dome): the 0.10 s and 1 s targets are not shown by these
-//! runs; see the README's performance section.
+//! runs; see `docs/performance.md`.
 
 use domegen::bake::{self, Precision, TextureSpec};
 use domegen::colour::Tonemap;

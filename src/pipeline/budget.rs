@@ -4,7 +4,7 @@
 //! The estimate is a sum of bytes per element, each a rounded-up bound of what the
 //! stages hold at once. The dome and time-lapse figures are measured on the largest dome
 //! (65536 × 255 segments × rings, 16.7 M vertices: 5.1 GB for one dome, 4.4 GB per
-//! time-lapse worker); the image figures count the buffers each stage keeps (README,
+//! time-lapse worker); the image figures count the buffers each stage keeps (`docs/robustness.md`,
 //! "Memory"):
 //!
 //! | part | bytes |

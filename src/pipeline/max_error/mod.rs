@@ -16,7 +16,7 @@
 //! (219,600 directions and the cap). Why that is dense enough: inside one triangle the
 //! interpolation error of a smooth sky is a smooth bump vanishing at the vertices; the
 //! meshes chosen for ΔE00 ≈ 1 have columns ≥ 2° wide (at most 180 segments, single
-//! domes and the time-lapses of `README.md`), so each cell holds ≥ 4 probes across and
+//! domes and the time-lapses of `docs/accuracy.md`), so each cell holds ≥ 4 probes across and
 //! ≥ 3 along θ (bands down to 0.44° lie beside the ring moved onto the sun, and their
 //! error, ∝ height², is small); the sampled maximum of a quadratic bump is then at most
 //! 1/(2·3)² ≈ 3 % below the true one. Where the exact sky is itself interpolated (the

@@ -16,7 +16,7 @@
 //! product). `exp` and `expm1` go through `2^x` with a degree-5 polynomial, `asin` is
 //! Cephes' single-precision minimax polynomial (all ≈ 1–2 ulp); the tone map uses `expm1` so that small
 //! luminances keep their relative precision. The deviation from the f64 path over the
-//! whole domain is measured in `tests/models/fast_path.rs` and reported in the README.
+//! whole domain is measured in `tests/models/fast_path.rs` and reported in `docs/accuracy.md`.
 
 use crate::colour::{Display, Tonemap, MIN_CHROMATICITY_Y, XYZ_TO_LINEAR_SRGB};
 use crate::frame::sin_cos_zenith;
