@@ -14,7 +14,7 @@
 # triangle.
 # --screenshot DIR: osgviewer renders each file under Xvfb from the dome centre looking at
 #   the zenith (an AnimationPath camera), `xwd` grabs the screen, and the centre pixel must be
-#   the zenith vertex's *linear* colour x 255 (+-3): OSG shows the linear values without sRGB
+#   the zenith vertex's stored (sRGB-encoded) colour x 255 (+-3): OSG shows stored values without sRGB
 #   encoding (see src/export/osgt.rs). Saved as DIR/osgviewer-<name>.png. --screenshot-limit K: only
 #   for the first K files.
 # --self-test: corrupted copies of the first file (a wrong vertex count, a misspelt

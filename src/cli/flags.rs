@@ -95,7 +95,7 @@ before it is renamed into place; a failed run leaves no file and changes none. A
 whose path (or its temporary file's) exceeds PATH_MAX; a symlink's target is replaced
 atomically.
 
-Accuracy (measured, README \"How fine a dome do I need?\"): --segments 128 --rings 64
+Accuracy (measured, docs/accuracy.md): --segments 128 --rings 64
 (8193 vertices) or --texture 256x64 keep the worst direction of every test sky under
 CIEDE2000 1 (a just-visible difference); the default 64 segments has mean 0.17, worst 2.7.
 
@@ -218,7 +218,7 @@ pub struct RawArgs {
 pub struct DomeFlags {
     /// Vertices around each ring, 3 to 65536; the dome has at most 16,777,216 (2^24)
     /// vertices in all (about segments x rings). More segments resolve the sun's glow
-    /// and the horizon band better; see the README's accuracy table.
+    /// and the horizon band better; see docs/accuracy.md.
     #[arg(long, default_value_t = 64, value_name = "M", value_parser = num::<u32>)]
     pub segments: u32,
 
@@ -349,8 +349,8 @@ pub struct DomeFlags {
     pub exposure: f64,
 
     /// Refuse a run whose estimated peak memory exceeds SIZE (e.g. 8G, 512M; K, M, G, T
-    /// are powers of 1024) [default: half the physical memory]. The README's "Memory"
-    /// section gives the estimate.
+    /// are powers of 1024) [default: half the physical memory]. docs/robustness.md
+    /// ("Memory") gives the estimate.
     #[arg(long = "max-memory", value_name = "SIZE")]
     pub max_memory: Option<String>,
 
@@ -370,9 +370,11 @@ pub enum Command {
     /// One dome per time step over a day at a place, plus manifest.json.
     ///
     /// Sun position: NREL SPA (Reda & Andreas 2004), topocentric, with refraction for a
-    /// standard atmosphere at --elevation; the apparent zenith angle is the Preetham θs.
-    /// Frames whose sun is below the horizon are outside the model: they are not
-    /// written, and the manifest lists them with status below_horizon.
+    /// standard atmosphere at --elevation; the apparent zenith angle is the model's θs.
+    /// Frames whose sun is outside the model's domain (below the horizon for preetham and
+    /// hosek-wilkie, more than 18° below it for physical) are not written, and the
+    /// manifest lists them with status below_horizon; --night writes them as the natural
+    /// night sky instead (status night).
     #[command(after_help = TIMELAPSE_HELP)]
     Timelapse(TimelapseFlags),
     /// Print a shell completion script for domegen.

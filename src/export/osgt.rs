@@ -19,15 +19,13 @@
 //! mapping is a rotation, so the triangles stay counter-clockwise seen from the centre.
 //!
 //! # Colour
-//! `colors` are the linear values of the `.glb`'s `COLOR_0` and are written unchanged
-//! (alpha 1). OSG applies **no** sRGB encoding by default: its fixed-function and default
-//! shader paths send vertex colours straight to a non-sRGB framebuffer (`osgviewer` does not
-//! enable `GL_FRAMEBUFFER_SRGB`). So a user sees the linear values displayed as if they were
-//! sRGB: the sky looks darker and more saturated than in three.js or Blender, which encode to
-//! sRGB. Measured with Debian's `osgviewer` 3.6.5 (Mesa, under Xvfb): a zenith of linear
-//! (0.160, 0.257, 0.499) shows as 8-bit (41, 66, 127) ± 1, where three.js shows (111, 139, 187).
-//! To match the other clients, render into an sRGB-capable framebuffer with
-//! `GL_FRAMEBUFFER_SRGB` enabled, or apply the sRGB curve in a shader.
+//! `colors` are the `.glb`'s `COLOR_0` sRGB-encoded (alpha 1; the scene is built by
+//! `pipeline::baked::osgt_scene`). OSG applies **no** sRGB encoding by default: its
+//! fixed-function and default shader paths send vertex colours straight to a non-sRGB
+//! framebuffer (`osgviewer` does not enable `GL_FRAMEBUFFER_SRGB`), so encoded colours show
+//! as three.js and Blender show the `.glb`. Measured with Debian's `osgviewer` 3.6.5 (Mesa,
+//! under Xvfb): the stored value × 255 is the pixel, ± 1. Do not enable
+//! `GL_FRAMEBUFFER_SRGB` on these scenes: it would encode them twice.
 //!
 //! The writer has no dependencies beyond `std` and streams its output; wrap a `File` in a
 //! `BufWriter`.
@@ -45,8 +43,9 @@ pub fn y_up_to_z_up(v: [f32; 3]) -> [f32; 3] {
 ///
 /// * `positions`: one entry per vertex, written verbatim (see the module docs on the frame).
 /// * `normals`: empty, or one per vertex (domegen's point toward the centre).
-/// * `colors`: empty, or one linear RGB triple per vertex, each channel in [0, 1];
-///   written as a `Vec4Array` with alpha 1, unchanged (OSG shows them without sRGB encoding).
+/// * `colors`: empty, or one RGB triple per vertex, each channel in [0, 1], as OSG is to
+///   show it (sRGB-encoded; OSG shows vertex colours without encoding); written as a
+///   `Vec4Array` with alpha 1, unchanged.
 /// * `indices`: triangles, three per face, counter-clockwise seen from the side meant to be
 ///   visible; each must be less than `positions.len()`.
 ///
