@@ -4,29 +4,10 @@
 //! offers, the read-back decode, then `generate` end to end (bake, PNG, GLB, stage,
 //! read back, verify, fsync, commit) on all cores; and the textured 512 × 128,
 //! 1440-frame day on 1 and 2 threads. Medians of repeated runs in one process, with the
-//! machine and its load (`/proc/loadavg`) printed, since the 2 cores are shared.
+//! machine printed; docs/performance.md gives the figures.
 //!
 //! `cargo run --release --example texture_pipeline` (about a minute; `--quick` for
 //! fewer repetitions).
-//!
-//! The previous build ("before") and this one ("after"), run one after the other on the
-//! Intel Xeon (Sapphire Rapids class, KVM, 2 cores, AVX-512) shared with other work, system
-//! load 6.2 → 6.1 (`uptime`), medians of 9 (before: 7) runs; CPU time by
-//! `perf stat -e task-clock`:
-//!
-//! | 4096 × 2048 | before | after |
-//! |---|---:|---:|
-//! | bake with sRGB encoding (all cores) | 496 ms | 86 ms |
-//! | PNG encode | 52 ms (`image` Paeth, one core) | 54 ms (domegen, Up, pieces on both cores) |
-//! | PNG size | 939 378 B | 606 417 B |
-//! | read-back check of the PNG | 141 ms (`image`, Paeth) | 47 ms (`png` crate row by row, Up) |
-//! | **`generate` end to end** | **706 ms** | **208 ms** |
-//! | CPU time per `generate` | 341 ms | 99 ms |
-//! | textured 1440-frame day, 1 / 2 threads | 7.1 / 5.5 s | 3.1 / 2.8 s |
-//!
-//! With the machine this loaded, wall times are 2–3× what the CPU times imply for two
-//! free cores (≈ 60 ms for the dome): the 0.10 s and 1 s targets are not shown by these
-//! runs; see `docs/performance.md`.
 
 use domegen::bake::{self, Precision, TextureSpec};
 use domegen::colour::Tonemap;

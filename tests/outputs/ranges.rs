@@ -47,7 +47,10 @@ fn options(timelapse: bool) -> Vec<(String, String)> {
 /// in its "Range:" sentence (models empty when it applies to all), or the one "lo to hi".
 fn documented(help: &str) -> Vec<(Vec<String>, f64, f64)> {
     let num = |s: &str| -> Option<f64> {
-        let s = s.trim().trim_end_matches(['.', ',', ';', ':', ')']);
+        let s = s
+            .trim()
+            .trim_start_matches('(')
+            .trim_end_matches(['.', ',', ';', ':', ')']);
         s.replace('−', "-").parse().ok()
     };
     let mut out = Vec::new();
@@ -98,6 +101,8 @@ struct Case {
     with: &'static [&'static str],
     whole: bool,
     value: fn(f64) -> String,
+    /// The step outside the range, when it is not the default one.
+    step: Option<f64>,
 }
 
 fn plain(v: f64) -> String {
@@ -125,6 +130,7 @@ fn cases() -> Vec<Case> {
         with,
         whole,
         value: plain,
+        step: None,
     };
     vec![
         c("--turbidity", false, &[], false),
@@ -134,6 +140,7 @@ fn cases() -> Vec<Case> {
             with: &[],
             whole: false,
             value: |v| format!("{v},0"),
+            step: None,
         },
         c("--ground-albedo", false, &[], false),
         c("--altitude", false, &[], false),
@@ -147,6 +154,23 @@ fn cases() -> Vec<Case> {
         c("--texture", false, &[], true),
         c("--exposure", false, &[], false),
         c("--terrain-samples", false, &["--terrain"], true),
+        c("--decimate", false, &["--terrain"], true),
+        // Even widths only: the step outside is to the next even width.
+        Case {
+            step: Some(2.0),
+            ..c("--env-width", false, &["--env", "e.exr"], true)
+        },
+        // MIN,MAX: the end under test with sea level as the other.
+        Case {
+            value: |v| {
+                if v < 0.0 {
+                    format!("{v},0")
+                } else {
+                    format!("0,{v}")
+                }
+            },
+            ..c("--terrain-height", false, &["--terrain"], false)
+        },
         c("--lat", true, &[], false),
         c("--lon", true, &[], false),
         c("--elevation", true, &[], false),
@@ -236,7 +260,11 @@ fn every_documented_range_is_the_accepted_range() {
                     );
                 }
                 for (v, down) in [(lo, true), (hi, false)] {
-                    let x = outside(v, down, case.whole);
+                    let x = match case.step {
+                        Some(step) if down => v - step,
+                        Some(step) => v + step,
+                        None => outside(v, down, case.whole),
+                    };
                     let (args, code, err) = run(x);
                     assert!(
                         code == Some(2) && !err.contains("needs an estimated") && err.contains(case.flag),
@@ -249,5 +277,5 @@ fn every_documented_range_is_the_accepted_range() {
         }
     }
     println!("{checked} documented ranges checked at both ends and one step outside");
-    assert!(checked >= 22, "{checked}");
+    assert!(checked >= 27, "{checked}");
 }
