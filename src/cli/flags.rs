@@ -132,7 +132,7 @@ pub struct RawArgs {
     #[arg(long, value_name = "FILE.png")]
     pub preview: Option<PathBuf>,
 
-    /// Side of the preview image in pixels, 16 to 8192.
+    /// Side of the preview image in pixels.
     #[arg(long = "preview-size", default_value_t = 512, value_name = "PIXELS", value_parser = num::<u32>)]
     pub preview_size: u32,
 
@@ -142,7 +142,7 @@ pub struct RawArgs {
     #[arg(long, value_name = "FILE.hdr|FILE.exr")]
     pub env: Option<PathBuf>,
 
-    /// Width of the environment map in pixels (height = width/2), even, 16 to 16384.
+    /// Width of the environment map in pixels (height = width/2), even.
     #[arg(long = "env-width", default_value_t = 2048, value_name = "PIXELS", value_parser = num::<u32>)]
     pub env_width: u32,
 
@@ -170,7 +170,7 @@ pub struct RawArgs {
         allow_hyphen_values = true, value_parser = num::<f64>)]
     pub terrain_size: Option<f64>,
 
-    /// Terrain heights MIN,MAX in metres (-1000 to 10000) [default: 0 to 8 % of the size].
+    /// Terrain heights MIN,MAX in metres [default: 0 to 8 % of the size].
     #[arg(
         long = "terrain-height",
         value_name = "MIN,MAX",
@@ -182,12 +182,12 @@ pub struct RawArgs {
     #[arg(long = "terrain-seed", default_value_t = 1999, value_name = "N", value_parser = num::<u64>)]
     pub terrain_seed: u64,
 
-    /// Samples per side of the procedural terrain, 2 to 4096 (4096^2 = 16,777,216
-    /// vertices, the most a mesh holds).
+    /// Samples per side of the procedural terrain (4096^2 = 16,777,216 vertices, the most
+    /// a mesh holds).
     #[arg(long = "terrain-samples", default_value_t = 257, value_name = "N", value_parser = num::<u32>)]
     pub terrain_samples: u32,
 
-    /// Keep every K-th terrain sample in each direction, 1 to 65536 (1 = all).
+    /// Keep every K-th terrain sample in each direction (1 = all).
     #[arg(long, default_value_t = 1, value_name = "K", value_parser = num::<u32>)]
     pub decimate: u32,
 
@@ -216,20 +216,20 @@ pub struct RawArgs {
 /// The dome's shape, encodings and display: shared by one dome and time-lapse frames.
 #[derive(Debug, clap::Args)]
 pub struct DomeFlags {
-    /// Vertices around each ring, 3 to 65536; the dome has at most 16,777,216 (2^24)
+    /// Vertices around each ring; the dome has at most 16,777,216 (2^24)
     /// vertices in all (about segments x rings). More segments resolve the sun's glow
     /// and the horizon band better; see docs/accuracy.md.
     #[arg(long, default_value_t = 64, value_name = "M", value_parser = num::<u32>)]
     pub segments: u32,
 
-    /// Bands from the zenith to the horizon, 1 to 16384 [default: round(M/4), min 1,
+    /// Bands from the zenith to the horizon [default: round(M/4), min 1,
     /// which makes the cells at the horizon about square].
     #[arg(long, value_name = "N", value_parser = num::<u32>)]
     pub rings: Option<u32>,
 
     /// Choose the cheapest dome (segments, rings, ring placement, a ring and a column
     /// through the sun) whose interpolated vertex colours stay within this CIEDE2000 of
-    /// the exact sky (1 = just visible), 0.1 to 50; the achieved maximum and mean are
+    /// the exact sky (1 = just visible); the achieved maximum and mean are
     /// recorded in the extras. Vertex colours only; a time-lapse gets one mesh for every
     /// frame, chosen for its worst frames and checked against each.
     #[arg(long, value_name = "DE00", conflicts_with_all = ["segments", "rings", "texture"])]
@@ -312,7 +312,7 @@ pub struct DomeFlags {
         allow_hyphen_values = true, value_parser = num::<f64>)]
     pub turbidity: f64,
 
-    /// Dome radius in metres, 0.001 to 1e7 (500 fits three.js's and Blender's default
+    /// Dome radius in metres (500 fits three.js's and Blender's default
     /// far clip planes).
     #[arg(
         long,
@@ -321,7 +321,7 @@ pub struct DomeFlags {
         allow_hyphen_values = true, value_parser = num::<f64>)]
     pub radius: f64,
 
-    /// Also bake the sky into a WxH sRGB texture (or N for NxN), 1 to 8192 per side,
+    /// Also bake the sky into a WxH sRGB texture (or N for NxN),
     /// evaluated per texel: u = azimuth/360 from north toward east, v = zenith angle/90
     /// (top row = zenith). The texture replaces COLOR_0 in the file.
     #[arg(long, value_name = "WxH|N")]
@@ -339,7 +339,7 @@ pub struct DomeFlags {
     #[arg(long, value_enum, default_value_t = TonemapName::Seed, value_name = "CURVE")]
     pub tonemap: TonemapName,
 
-    /// Exposure correction in EV (stops), -20 to 20: luminance is multiplied by 2^EV
+    /// Exposure correction in EV (stops): luminance is multiplied by 2^EV
     /// before the tone map (+1 doubles it).
     #[arg(
         long,
@@ -422,7 +422,7 @@ pub struct TimelapseFlags {
         allow_hyphen_values = true, value_parser = num::<f64>)]
     pub elevation: f64,
 
-    /// Local date, YYYY-MM-DD (years 1583 to 5999).
+    /// Local date, YYYY-MM-DD.
     #[arg(long, value_name = "YYYY-MM-DD")]
     pub date: String,
 
@@ -485,7 +485,7 @@ pub struct TimelapseFlags {
     #[arg(long, value_name = "FILE.glb")]
     pub animate: Option<PathBuf>,
 
-    /// Seconds of animation per hour of sky time for --animate, 0.01 to 3600 (3600 =
+    /// Seconds of animation per hour of sky time for --animate (3600 =
     /// real time); local time at animation time t is the first keyframe's + t x 3600 /
     /// rate seconds.
     #[arg(long = "animate-rate", default_value_t = 1.0, value_name = "S_PER_HOUR", allow_hyphen_values = true, value_parser = num::<f64>)]

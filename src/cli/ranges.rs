@@ -89,18 +89,77 @@ pub fn domains() -> String {
     out
 }
 
+/// A range as `--help` states it: "Range: lo to hi[ unit]."
+fn range_text<T: std::fmt::Display>(lo: T, hi: T, unit: &str) -> String {
+    format!("Range: {lo} to {hi}{unit}.")
+}
+
+/// Adds the ranges of the dome's numeric flags, from the library's constants.
+fn with_flag_ranges(mut cmd: Command) -> Command {
+    use domegen::geometry::dome::{RADIUS_MAX_M, RADIUS_MIN_M, RINGS_MAX, RINGS_MIN};
+    use domegen::geometry::dome::{SEGMENTS_MAX, SEGMENTS_MIN};
+    use domegen::geometry::terrain as t;
+    let ev = domegen::colour::EXPOSURE_EV_LIMIT;
+    let (p_lo, p_hi) = domegen::render::chart::PREVIEW_SIDE_RANGE;
+    let (e_lo, e_hi) = domegen::bake::environment::WIDTH_RANGE;
+    let (m_lo, m_hi) = domegen::pipeline::max_error::MAX_ERROR_RANGE;
+    let ranges = [
+        ("segments", range_text(SEGMENTS_MIN, SEGMENTS_MAX, "")),
+        ("rings", range_text(RINGS_MIN, RINGS_MAX, "")),
+        ("radius", range_text(RADIUS_MIN_M, RADIUS_MAX_M, " m")),
+        ("max_error", range_text(m_lo, m_hi, "")),
+        (
+            "texture",
+            range_text(1, domegen::bake::TEXTURE_SIDE_MAX, " per side"),
+        ),
+        ("exposure", range_text(-ev, ev, " EV")),
+        ("preview_size", range_text(p_lo, p_hi, " pixels")),
+        ("env_width", range_text(e_lo, e_hi, " pixels")),
+        (
+            "terrain_height",
+            range_text(t::HEIGHT_MIN_M, t::HEIGHT_MAX_M, " m"),
+        ),
+        (
+            "terrain_samples",
+            range_text(t::PROCEDURAL_SAMPLES_MIN, t::PROCEDURAL_SAMPLES_MAX, ""),
+        ),
+        ("decimate", range_text(1, t::DECIMATE_MAX, "")),
+    ];
+    for (id, text) in ranges {
+        if cmd.get_arguments().any(|a| a.get_id() == id) {
+            cmd = cmd.mut_arg(id, |a| append(a, &text));
+        }
+    }
+    cmd
+}
+
+/// Adds the ranges of the time-lapse's own numeric flags.
+fn with_sequence_ranges(cmd: Command) -> Command {
+    use domegen::pipeline::timelapse::animate::RATE_RANGE_S_PER_HOUR as RATE;
+    use domegen::solar::{MAX_YEAR, MIN_YEAR};
+    cmd.mut_arg("animate_rate", |a| {
+        append(a, &range_text(RATE.0, RATE.1, ""))
+    })
+    .mut_arg("date", |a| {
+        append(a, &format!("Years {MIN_YEAR} to {MAX_YEAR}."))
+    })
+}
+
 /// The command line with every range taken from the library.
 pub fn command() -> Command {
     use super::flags::{AFTER_HELP, AFTER_HELP_FRAME};
     use super::help;
     use clap::CommandFactory;
-    let cmd = help::dome(with_ranges(super::RawArgs::command())).after_help(format!(
-        "{AFTER_HELP_FRAME}\n\n{}\n\n{AFTER_HELP}\n\n{}",
-        domains(),
-        help::DOME_EXAMPLES
-    ));
+    let cmd =
+        help::dome(with_flag_ranges(with_ranges(super::RawArgs::command()))).after_help(format!(
+            "{AFTER_HELP_FRAME}\n\n{}\n\n{AFTER_HELP}\n\n{}",
+            domains(),
+            help::DOME_EXAMPLES
+        ));
     cmd.mut_subcommand("timelapse", |t| {
-        let t = help::timelapse(with_ranges(with_place_ranges(t)));
+        let t = help::timelapse(with_flag_ranges(with_ranges(with_sequence_ranges(
+            with_place_ranges(t),
+        ))));
         let footer = t
             .get_after_help()
             .map(|h| h.to_string())

@@ -175,6 +175,11 @@ fn cases() -> Vec<Case> {
         c("--lon", true, &[], false),
         c("--elevation", true, &[], false),
         c("--animate-rate", true, &["--animate", "a.glb"], false),
+        // Years: a date in the year under test.
+        Case {
+            value: |v| format!("{v}-06-21"),
+            ..c("--date", true, &[], true)
+        },
     ]
 }
 
@@ -277,5 +282,5 @@ fn every_documented_range_is_the_accepted_range() {
         }
     }
     println!("{checked} documented ranges checked at both ends and one step outside");
-    assert!(checked >= 27, "{checked}");
+    assert!(checked >= 28, "{checked}");
 }
