@@ -79,20 +79,16 @@ pub(super) fn refuse_idle_flags(
             continue;
         }
         // Without the model, the ground albedo still lights an environment map's ground.
-        if parameter == Parameter::GroundAlbedo {
-            if env {
-                continue;
+        let needs = match parameter {
+            Parameter::GroundAlbedo if env => continue,
+            Parameter::GroundAlbedo => {
+                format!("--env (the map's ground) or {}", models_using(parameter))
             }
-            return Err(format!(
-                "{} has no effect with --model {name}: it needs --env (the map's ground) or {}",
-                flag(parameter),
-                models_using(parameter)
-            ));
-        }
+            _ => models_using(parameter),
+        };
         return Err(format!(
-            "{} has no effect with --model {name}: it needs {}",
-            flag(parameter),
-            models_using(parameter)
+            "{} has no effect with --model {name}: it needs {needs}",
+            flag(parameter)
         ));
     }
     if model != ModelKind::Physical {

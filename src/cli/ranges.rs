@@ -94,11 +94,15 @@ fn range_text<T: std::fmt::Display>(lo: T, hi: T, unit: &str) -> String {
     format!("Range: {lo} to {hi}{unit}.")
 }
 
-/// Adds the ranges of the dome's numeric flags, from the library's constants.
-fn with_flag_ranges(mut cmd: Command) -> Command {
+/// Adds the ranges of the numeric flags the library bounds by constants (the dome's,
+/// the time-lapse's and the observer's), to those of them that `cmd` has.
+fn with_constant_ranges(mut cmd: Command) -> Command {
     use domegen::geometry::dome::{RADIUS_MAX_M, RADIUS_MIN_M, RINGS_MAX, RINGS_MIN};
     use domegen::geometry::dome::{SEGMENTS_MAX, SEGMENTS_MIN};
     use domegen::geometry::terrain as t;
+    use domegen::pipeline::timelapse::animate::RATE_RANGE_S_PER_HOUR as RATE;
+    use domegen::solar::{ELEVATION_RANGE_M, LATITUDE_RANGE_DEG, LONGITUDE_RANGE_DEG};
+    use domegen::solar::{MAX_YEAR, MIN_YEAR};
     let ev = domegen::colour::EXPOSURE_EV_LIMIT;
     let (p_lo, p_hi) = domegen::render::chart::PREVIEW_SIDE_RANGE;
     let (e_lo, e_hi) = domegen::bake::environment::WIDTH_RANGE;
@@ -124,6 +128,20 @@ fn with_flag_ranges(mut cmd: Command) -> Command {
             range_text(t::PROCEDURAL_SAMPLES_MIN, t::PROCEDURAL_SAMPLES_MAX, ""),
         ),
         ("decimate", range_text(1, t::DECIMATE_MAX, "")),
+        (
+            "lat",
+            range_text(LATITUDE_RANGE_DEG.0, LATITUDE_RANGE_DEG.1, ""),
+        ),
+        (
+            "lon",
+            range_text(LONGITUDE_RANGE_DEG.0, LONGITUDE_RANGE_DEG.1, ""),
+        ),
+        (
+            "elevation",
+            range_text(ELEVATION_RANGE_M.0, ELEVATION_RANGE_M.1, " m"),
+        ),
+        ("animate_rate", range_text(RATE.0, RATE.1, "")),
+        ("date", format!("Years {MIN_YEAR} to {MAX_YEAR}.")),
     ];
     for (id, text) in ranges {
         if cmd.get_arguments().any(|a| a.get_id() == id) {
@@ -133,46 +151,24 @@ fn with_flag_ranges(mut cmd: Command) -> Command {
     cmd
 }
 
-/// Adds the ranges of the time-lapse's own numeric flags.
-fn with_sequence_ranges(cmd: Command) -> Command {
-    use domegen::pipeline::timelapse::animate::RATE_RANGE_S_PER_HOUR as RATE;
-    use domegen::solar::{MAX_YEAR, MIN_YEAR};
-    cmd.mut_arg("animate_rate", |a| {
-        append(a, &range_text(RATE.0, RATE.1, ""))
-    })
-    .mut_arg("date", |a| {
-        append(a, &format!("Years {MIN_YEAR} to {MAX_YEAR}."))
-    })
-}
-
 /// The command line with every range taken from the library.
 pub fn command() -> Command {
     use super::flags::{AFTER_HELP, AFTER_HELP_FRAME};
     use super::help;
     use clap::CommandFactory;
-    let cmd =
-        help::dome(with_flag_ranges(with_ranges(super::RawArgs::command()))).after_help(format!(
+    let cmd = help::dome(with_constant_ranges(with_ranges(super::RawArgs::command()))).after_help(
+        format!(
             "{AFTER_HELP_FRAME}\n\n{}\n\n{AFTER_HELP}\n\n{}",
             domains(),
             help::DOME_EXAMPLES
-        ));
+        ),
+    );
     cmd.mut_subcommand("timelapse", |t| {
-        let t = help::timelapse(with_flag_ranges(with_ranges(with_sequence_ranges(
-            with_place_ranges(t),
-        ))));
+        let t = help::timelapse(with_constant_ranges(with_ranges(t)));
         let footer = t
             .get_after_help()
             .map(|h| h.to_string())
             .unwrap_or_default();
         t.after_help(format!("{footer}\n\n{}", help::TIMELAPSE_EXAMPLES))
     })
-}
-
-/// Adds the observer's ranges (`domegen::solar::observer`) to the time-lapse's place.
-fn with_place_ranges(cmd: Command) -> Command {
-    use domegen::solar::{ELEVATION_RANGE_M, LATITUDE_RANGE_DEG, LONGITUDE_RANGE_DEG};
-    let range = |(lo, hi): (f64, f64), unit: &str| format!("Range: {lo} to {hi}{unit}.");
-    cmd.mut_arg("lat", |a| append(a, &range(LATITUDE_RANGE_DEG, "")))
-        .mut_arg("lon", |a| append(a, &range(LONGITUDE_RANGE_DEG, "")))
-        .mut_arg("elevation", |a| append(a, &range(ELEVATION_RANGE_M, " m")))
 }
