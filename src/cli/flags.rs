@@ -178,7 +178,7 @@ pub struct RawArgs {
     )]
     pub terrain_height: Option<String>,
 
-    /// Seed of the procedural terrain, any whole number 0 to 2^64 − 1.
+    /// Seed of the procedural terrain, any whole number.
     #[arg(long = "terrain-seed", default_value_t = 1999, value_name = "N", value_parser = num::<u64>)]
     pub terrain_seed: u64,
 
@@ -440,7 +440,7 @@ pub struct TimelapseFlags {
     #[arg(long, default_value = "23:59", value_name = "HH:MM")]
     pub end: String,
 
-    /// Time step: seconds, or a number with s, m or h (e.g. 90s, 10m, 1h), 1 s to 24 h.
+    /// Time step: seconds, or a number with s, m or h (e.g. 90s, 10m, 1h).
     #[arg(long, default_value = "10m", value_name = "STEP")]
     pub step: String,
 
@@ -453,11 +453,11 @@ pub struct TimelapseFlags {
     pub resume: bool,
 
     /// Render only shard K of N, counted from 1 (1/N ... N/N together make one run;
-    /// shard K renders frames K-1, K-1+N, ... counted from 0), 1 <= K <= N <= 100000.
+    /// shard K renders frames K-1, K-1+N, ... counted from 0).
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
 
-    /// Worker threads (0 = all cores), at most 4 x the available parallelism.
+    /// Worker threads (0 = all cores).
     #[arg(long, default_value_t = 0, value_name = "N", value_parser = num::<usize>)]
     pub jobs: usize,
 

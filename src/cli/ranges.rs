@@ -101,6 +101,8 @@ fn with_constant_ranges(mut cmd: Command) -> Command {
     use domegen::geometry::dome::{SEGMENTS_MAX, SEGMENTS_MIN};
     use domegen::geometry::terrain as t;
     use domegen::pipeline::timelapse::animate::RATE_RANGE_S_PER_HOUR as RATE;
+    use domegen::pipeline::timelapse::STEP_RANGE_S as STEP;
+    use domegen::pipeline::timelapse::{duration_text, FRAMES_MAX, THREADS_PER_CORE_MAX};
     use domegen::solar::{ELEVATION_RANGE_M, LATITUDE_RANGE_DEG, LONGITUDE_RANGE_DEG};
     use domegen::solar::{MAX_YEAR, MIN_YEAR};
     let ev = domegen::colour::EXPOSURE_EV_LIMIT;
@@ -142,6 +144,25 @@ fn with_constant_ranges(mut cmd: Command) -> Command {
         ),
         ("animate_rate", range_text(RATE.0, RATE.1, "")),
         ("date", format!("Years {MIN_YEAR} to {MAX_YEAR}.")),
+        ("terrain_seed", range_text(0, u64::MAX, "")),
+        (
+            "step",
+            format!(
+                "Range: {} to {} s ({} to {}).",
+                STEP.0,
+                STEP.1,
+                duration_text(STEP.0),
+                duration_text(STEP.1)
+            ),
+        ),
+        (
+            "shard",
+            format!("Range: 1 to {FRAMES_MAX} for K and N, K ≤ N."),
+        ),
+        (
+            "jobs",
+            format!("Range: 0 to {THREADS_PER_CORE_MAX} × the available cores."),
+        ),
     ];
     for (id, text) in ranges {
         if cmd.get_arguments().any(|a| a.get_id() == id) {

@@ -20,7 +20,10 @@ pub(super) fn parse_step(s: &str) -> Result<f64, String> {
 
 pub(super) fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     let bad = || {
-        format!("--shard '{s}' is not K/N: two whole numbers with 1 <= K <= N <= 100000, e.g. --shard 1/4")
+        format!(
+            "--shard '{s}' is not K/N: two whole numbers with 1 <= K <= N <= {}, e.g. --shard 1/4",
+            timelapse::FRAMES_MAX
+        )
     };
     let (k, n) = s.split_once('/').ok_or_else(bad)?;
     Ok((
@@ -46,11 +49,12 @@ pub(super) fn validate_timelapse(
         Observer::with_standard_atmosphere(t.lat, t.lon, t.elevation).map_err(|e| usage(&e))?;
     let (model, settings) = dome_settings(&t.dome, t.elevation.max(0.0))?;
     let parallelism = std::thread::available_parallelism().map_or(1, |n| n.get());
-    if t.jobs > 4 * parallelism {
+    let per_core = timelapse::THREADS_PER_CORE_MAX;
+    if t.jobs > per_core * parallelism {
         return Err(format!(
-            "--jobs {} is outside the allowed range 0 to {} (4 x the {parallelism} available cores; 0 = all cores): more threads only add memory",
+            "--jobs {} is outside the allowed range 0 to {} ({per_core} x the {parallelism} available cores; 0 = all cores): more threads only add memory",
             t.jobs,
-            4 * parallelism
+            per_core * parallelism
         ));
     }
     let offset = UtcDateTime::parse_utc_offset(t.utc_offset.trim()).map_err(|e| usage(&e))?;

@@ -175,6 +175,13 @@ fn cases() -> Vec<Case> {
         c("--lon", true, &[], false),
         c("--elevation", true, &[], false),
         c("--animate-rate", true, &["--animate", "a.glb"], false),
+        // Seconds, the time step's plain form.
+        c("--step", true, &[], false),
+        // K/N: both the same number, so the shard exists.
+        Case {
+            value: |v| format!("{v}/{v}"),
+            ..c("--shard", true, &[], true)
+        },
         // Years: a date in the year under test.
         Case {
             value: |v| format!("{v}-06-21"),
@@ -282,5 +289,76 @@ fn every_documented_range_is_the_accepted_range() {
         }
     }
     println!("{checked} documented ranges checked at both ends and one step outside");
-    assert!(checked >= 28, "{checked}");
+    assert!(checked >= 30, "{checked}");
+}
+
+/// The two whole-number ranges the table cannot try through an `f64`: `--terrain-seed`
+/// (0 to 2^64 − 1, exact) and `--jobs` (a multiple of the cores this machine has).
+#[test]
+fn the_seed_and_jobs_ranges_are_the_accepted_ranges() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("seq")).unwrap();
+    let range = |timelapse: bool, flag: &str| -> String {
+        let help = options(timelapse)
+            .into_iter()
+            .find(|(f, _)| f == flag)
+            .unwrap_or_else(|| panic!("{flag} is not in --help"))
+            .1;
+        let at = help.find("Range: ").expect("a Range: sentence") + 7;
+        help[at..].split('.').next().unwrap().to_string()
+    };
+    let run = |timelapse: bool, flag: &str, value: &str| {
+        let mut args: Vec<&str> = if timelapse { TL.to_vec() } else { Vec::new() };
+        if !timelapse {
+            args.push("--terrain");
+        }
+        // FLAG=VALUE, so that "-1" is a value.
+        let pair = format!("{flag}={value}");
+        args.extend([pair.as_str(), "--max-memory", "1K"]);
+        if !timelapse {
+            args.push("x.glb");
+        }
+        let out = domegen(&args, dir.path());
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).to_string(),
+        )
+    };
+    let accepted = |timelapse, flag: &str, v: &str| {
+        let (code, err) = run(timelapse, flag, v);
+        assert!(
+            code == Some(2) && err.contains("needs an estimated"),
+            "{flag} {v}, a documented end, is not accepted ({code:?}): {err}"
+        );
+    };
+    let refused = |timelapse, flag: &str, v: &str| {
+        let (code, err) = run(timelapse, flag, v);
+        assert!(
+            code == Some(2) && !err.contains("needs an estimated") && err.contains(flag),
+            "{flag} {v}, one step outside the documented range, is not refused naming it ({code:?}): {err}"
+        );
+    };
+
+    let seed = range(false, "--terrain-seed");
+    let (lo, hi) = seed.split_once(" to ").expect("lo to hi");
+    let (lo, hi): (u128, u128) = (lo.parse().unwrap(), hi.parse().unwrap());
+    assert_eq!((lo, hi), (0, u64::MAX as u128), "{seed}");
+    accepted(false, "--terrain-seed", &lo.to_string());
+    accepted(false, "--terrain-seed", &hi.to_string());
+    refused(false, "--terrain-seed", "-1");
+    refused(false, "--terrain-seed", &(hi + 1).to_string());
+
+    let jobs = range(true, "--jobs");
+    let per_core: usize = jobs
+        .strip_prefix("0 to ")
+        .and_then(|r| r.strip_suffix(" × the available cores"))
+        .unwrap_or_else(|| panic!("--jobs: {jobs}"))
+        .parse()
+        .unwrap();
+    let cores = std::thread::available_parallelism().unwrap().get();
+    accepted(true, "--jobs", "0");
+    accepted(true, "--jobs", &(per_core * cores).to_string());
+    refused(true, "--jobs", "-1");
+    refused(true, "--jobs", &(per_core * cores + 1).to_string());
+    println!("--terrain-seed 0 to {hi}, --jobs 0 to {per_core} x {cores} cores checked");
 }

@@ -2,8 +2,14 @@
 
 use super::*;
 
-/// Most frames in one sequence.
+/// Most frames in one sequence, and so most shards a sequence splits into.
 pub const FRAMES_MAX: usize = 100_000;
+
+/// The time step's range, seconds: at most one frame per second, at least one per day.
+pub const STEP_RANGE_S: (f64, f64) = (1.0, 86_400.0);
+
+/// Most worker threads a sequence runs per available core: more only add memory.
+pub const THREADS_PER_CORE_MAX: usize = 4;
 
 /// The frames of a sequence: a place, a local date, a span of local times and a step.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,10 +49,21 @@ pub(super) fn local_iso(utc: &UtcDateTime, offset_minutes: i32) -> String {
     )
 }
 
+/// A duration in whole seconds as the help states it: "90 s", "10 min", "24 h".
+pub fn duration_text(seconds: f64) -> String {
+    if seconds >= 3600.0 && seconds % 3600.0 == 0.0 {
+        format!("{} h", seconds / 3600.0)
+    } else if seconds >= 60.0 && seconds % 60.0 == 0.0 {
+        format!("{} min", seconds / 60.0)
+    } else {
+        format!("{seconds} s")
+    }
+}
+
 pub(super) fn bad(
     parameter: Parameter,
     value: impl std::fmt::Display,
-    allowed: &'static str,
+    allowed: impl Into<std::borrow::Cow<'static, str>>,
     why: &'static str,
 ) -> ParameterError {
     ParameterError::new(parameter, value, allowed, why)
@@ -79,11 +96,16 @@ impl Sequence {
         };
         let (sh, sm, ss) = parse_time(start, Parameter::StartTime)?;
         let (eh, em, es) = parse_time(end, Parameter::EndTime)?;
-        if !(1.0..=86_400.0).contains(&step_s) {
+        let steps = STEP_RANGE_S.0..=STEP_RANGE_S.1;
+        if !steps.contains(&step_s) {
             return Err(bad(
                 Parameter::Step,
-                crate::error::shown_outside(step_s, |s| (1.0..=86_400.0).contains(&s)),
-                "1 s to 24 h",
+                crate::error::shown_outside(step_s, |s| steps.contains(&s)),
+                format!(
+                    "{} to {}",
+                    duration_text(STEP_RANGE_S.0),
+                    duration_text(STEP_RANGE_S.1)
+                ),
                 "at least one frame per day and at most one per second",
             ));
         }
@@ -99,7 +121,7 @@ impl Sequence {
             return Err(bad(
                 Parameter::Step,
                 crate::error::shown(step_s),
-                "at most 100000 frames per sequence",
+                format!("at most {FRAMES_MAX} frames per sequence"),
                 "use a longer step or a shorter span",
             ));
         }
@@ -179,12 +201,12 @@ impl Default for Shard {
 
 impl Shard {
     /// Shard `k` of `n`, counted from 1 as `split -n K/N`, Playwright and Jest do:
-    /// 1 ≤ k ≤ n ≤ 100000. Shards `1/n` … `n/n` together make one run.
+    /// 1 ≤ k ≤ n ≤ [`FRAMES_MAX`]. Shards `1/n` … `n/n` together make one run.
     pub fn new(k: usize, n: usize) -> Result<Self, ParameterError> {
         let why = if n == 0 {
             "N is the number of shards and must be at least 1"
         } else if n > FRAMES_MAX {
-            "N may be at most 100000, the most frames a sequence has"
+            "N may be at most the number of frames a sequence can have"
         } else if k == 0 {
             "shards count from 1 (1/N is the first, N/N the last), as split -n K/N does"
         } else if k > n {
@@ -195,7 +217,7 @@ impl Shard {
         Err(bad(
             Parameter::Shard,
             format!("{k}/{n}"),
-            "K/N with 1 ≤ K ≤ N ≤ 100000",
+            format!("K/N with 1 ≤ K ≤ N ≤ {FRAMES_MAX}"),
             why,
         ))
     }
