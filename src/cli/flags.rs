@@ -279,19 +279,7 @@ pub struct DomeFlags {
     #[arg(long, value_enum, default_value_t = QualityName::Default, value_name = "Q")]
     pub quality: QualityName,
 
-    /// physical: the accuracy knobs one by one, over --quality's: a list key=value,... of
-    /// bins=N (wavelength bins, 12-48), transmittance=MUxR (table texels),
-    /// transmittance-steps=N, multiple=MU_SxR, multiple-directions=N, multiple-steps=N,
-    /// sky-view=AZIMUTHxUPxDOWN, sky-view-steps=N (sizes 2-8192, directions 4-8192, steps
-    /// 1-8192). Each table is bounded, which bounds its build time and memory:
-    /// transmittance MUxR at most 262144 texels and texels x steps at most 33554432;
-    /// multiple MU_SxR at most 16384 texels and texels x directions x steps at most
-    /// 33554432; sky-view AZIMUTHx(UP+DOWN) at most 32768 texels and texels x steps at
-    /// most 2097152. At these bounds, with 48 bins, the tables take about 38 s of CPU time
-    /// on a 2-core AMD EPYC (multiple-scattering 32 s, transmittance 3 s, sky-view 3 s per
-    /// sun; reference takes 18 s). The default preset is bins=16, transmittance=256x64,
-    /// transmittance-steps=128, multiple=64x16, multiple-directions=64, multiple-steps=20,
-    /// sky-view=32x48x16, sky-view-steps=40. Recorded in the extras.
+    /// physical: the accuracy knobs one by one, over --quality's; recorded in the extras.
     #[arg(long, value_name = "LIST")]
     pub knobs: Option<String>,
 

@@ -368,6 +368,12 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
             "--preview-size has no effect without --preview: give --preview FILE.png".into(),
         );
     }
+    if typed(m, "view_heading") && raw.preview.is_none() {
+        return Err(
+            "--view-heading has no effect without --preview: it turns the terrain preview's camera; give --preview FILE.png"
+                .into(),
+        );
+    }
     // Path kinds, duplicates and inputs first (their messages say more), then
     // extensions.
     {

@@ -164,12 +164,30 @@ fn with_constant_ranges(mut cmd: Command) -> Command {
             format!("Range: 0 to {THREADS_PER_CORE_MAX} × the available cores."),
         ),
     ];
-    for (id, text) in ranges {
+    for (id, text) in ranges.into_iter().chain([("knobs", knobs_text())]) {
         if cmd.get_arguments().any(|a| a.get_id() == id) {
             cmd = cmd.mut_arg(id, |a| append(a, &text));
         }
     }
     cmd
+}
+
+/// `--knobs`' keys, ranges and bounds as the library refuses them, and the default
+/// preset's values.
+fn knobs_text() -> String {
+    use domegen::sky::physical::quality::{Quality, KNOB_KEYS, TABLE_BOUNDS};
+    let preset = Quality::Default.knobs();
+    let tables: Vec<String> = preset.table_sizes().into_iter().map(|t| t.knobs).collect();
+    let times: Vec<String> = TABLE_BOUNDS
+        .iter()
+        .map(|b| format!("{} {} s{}", b.table, b.cpu_seconds, b.per))
+        .collect();
+    format!(
+        "A list key=value,... of {KNOB_KEYS}. CPU time of each table at its bounds: {}. The default preset is bins={}, {}.",
+        times.join(", "),
+        preset.bins,
+        tables.join(",").replace(',', ", ")
+    )
 }
 
 /// The command line with every range taken from the library.

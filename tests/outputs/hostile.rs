@@ -713,6 +713,11 @@ fn item_13_flags_without_effect_and_bad_extensions_are_refused() {
         &["--preview-size", "--preview"],
     );
     refused(
+        &["--terrain", "--view-heading", "90", "x.glb"],
+        d,
+        &["--view-heading", "--preview"],
+    );
+    refused(
         &["--texture", "64", "--color-format", "unorm8", "x.glb"],
         d,
         &["--color-format", "--texture"],

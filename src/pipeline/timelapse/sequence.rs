@@ -64,7 +64,7 @@ pub(super) fn bad(
     parameter: Parameter,
     value: impl std::fmt::Display,
     allowed: impl Into<std::borrow::Cow<'static, str>>,
-    why: &'static str,
+    why: impl Into<std::borrow::Cow<'static, str>>,
 ) -> ParameterError {
     ParameterError::new(parameter, value, allowed, why)
 }
@@ -204,13 +204,13 @@ impl Shard {
     /// 1 ≤ k ≤ n ≤ [`FRAMES_MAX`]. Shards `1/n` … `n/n` together make one run.
     pub fn new(k: usize, n: usize) -> Result<Self, ParameterError> {
         let why = if n == 0 {
-            "N is the number of shards and must be at least 1"
+            "N is the number of shards and must be at least 1".into()
         } else if n > FRAMES_MAX {
-            "N may be at most the number of frames a sequence can have"
+            format!("N may be at most {FRAMES_MAX}, the most frames a sequence has")
         } else if k == 0 {
-            "shards count from 1 (1/N is the first, N/N the last), as split -n K/N does"
+            "shards count from 1 (1/N is the first, N/N the last), as split -n K/N does".into()
         } else if k > n {
-            "K names one of the N shards, so K may be at most N"
+            "K names one of the N shards, so K may be at most N".into()
         } else {
             return Ok(Self { k, n });
         };
