@@ -270,7 +270,7 @@ fn scattered_share(orders: u32, sun_zenith: f64) -> (f64, f64) {
         .sum();
     let mu_s = sun_zenith.cos();
     let down = flux(0.0, true) / (e_sun * mu_s);
-    let up = flux(59_900.0, false) / (e_sun * mu_s);
+    let up = flux(99_900.0, false) / (e_sun * mu_s);
     (down, up)
 }
 
@@ -322,7 +322,9 @@ fn scattering_orders_never_create_energy() {
 /// "civil twilight": "During a clear evening's civil twilight, horizontal illuminance
 /// decreases from ∼585–410 lux to ∼3.5–2 lux"; end of nautical twilight (−12°) about
 /// 0.008 lux (Seidelmann ed. 1992, Explanatory Supplement to the Astronomical Almanac,
-/// twilight illuminance table, as the USNO quotes it). Bands: an order of magnitude.
+/// twilight illuminance table, as the USNO quotes it). Bands: an order of magnitude at
+/// sunset and −6°; at −12° 0.005–0.012 lux, the published value within the spread of
+/// clear-sky measurements.
 #[test]
 fn twilight_illuminance_falls_through_the_published_magnitudes() {
     let a = default_atmosphere();
@@ -335,7 +337,7 @@ fn twilight_illuminance_falls_through_the_published_magnitudes() {
     println!("E_h: 0° {e0:.1} lux, −6° {e6:.3} lux, −12° {e12:.5} lux");
     assert!((100.0..2000.0).contains(&e0), "sunset {e0} lux");
     assert!((0.5..20.0).contains(&e6), "−6°: {e6} lux");
-    assert!((1e-3..0.1).contains(&e12), "−12°: {e12} lux");
+    assert!((0.005..0.012).contains(&e12), "−12°: {e12} lux");
     let mut last = f64::INFINITY;
     for i in 0..=18 {
         let v = e(-(i as f64));

@@ -7,7 +7,7 @@ Steps (cumulative; each sky normalised at the zenith like clients/blender_sky.py
   B0  Blender exactly as it computes (its tables and 64-step marching: blender_sky_model.py,
       which reproduces a bpy 5.0.1 render to 5e-4 in luminance)
   B1  Blender's atmosphere on the reference engine (fine quadrature, no tables)
-  R   + domegen's radii (6360 / 6420 km instead of 6371 / 6471) and observer at 0 m (not 1 m)
+  R   + domegen's radii (6360 / 6460 km instead of 6371 / 6471) and observer at 0 m (not 1 m)
   A   + air: 8 km exponential and domegen's Rayleigh coefficients (Bucholtz 1995)
   O   + ozone: the 10-25-40 km tent, Serdyuchenko cross sections, `--ozone` DU
   H   + aerosol profile: 1.2 km exponential instead of 0.73 km (same optical depths)

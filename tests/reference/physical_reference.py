@@ -2,7 +2,7 @@
 """A second implementation of domegen's physical sky (issue 15) in numpy, for its tests.
 
 Written from the physics, not from the Rust sources (src/sky/physical/): a spherical-shell
-atmosphere (radii 6360 / 6420 km), air with an 8 km exponential profile and the Rayleigh
+atmosphere (radii 6360 / 6460 km), air with an 8 km exponential profile and the Rayleigh
 coefficient of Bucholtz 1995 (Appl. Opt. 34, eq. 2: sigma = 24 pi^3 / (lambda^4 N^2)
 ((n^2-1)/(n^2+2))^2 F_K, N = 2.546899e25 m^-3, F_K = 1.0455) with the refractive index of
 Peck & Reeder 1972 (JOSA 62, eq. 2); aerosols with a 1.2 km exponential profile, vertical
@@ -44,7 +44,7 @@ ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 OUT = os.path.join(ROOT, "tests", "data", "physical_single_scattering.json")
 
 R_BOTTOM = 6_360_000.0
-R_TOP = 6_420_000.0
+R_TOP = 6_460_000.0
 SUN_RADIUS = math.radians(0.2667)
 DOBSON_M2 = 2.687e20
 WAVELENGTHS_NM = 365.0 + 10.0 * np.arange(48)

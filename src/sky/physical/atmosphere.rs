@@ -14,8 +14,8 @@ use std::f64::consts::PI;
 
 /// Radius of the planet, the atmosphere's bottom (m); Bruneton 2017's demo and Hillaire 2020.
 pub const BOTTOM_RADIUS_M: f64 = 6_360_000.0;
-/// Radius of the atmosphere's top (m): 60 km above the ground.
-pub const TOP_RADIUS_M: f64 = 6_420_000.0;
+/// Radius of the atmosphere's top (m): 100 km above the ground.
+pub const TOP_RADIUS_M: f64 = 6_460_000.0;
 /// Scale height of air molecules (m), Hillaire 2020 table 1.
 pub const RAYLEIGH_SCALE_HEIGHT_M: f64 = 8000.0;
 /// Scale height of aerosols (m), Hillaire 2020 table 1.

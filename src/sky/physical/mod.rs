@@ -84,7 +84,7 @@ pub const DOMAIN: Domain = Domain::new(&[
         shown_per_unit: 1.0,
         allowed: "0 ≤ altitude ≤ 50000 (metres above sea level)",
         below: "the model's ground is at sea level; the observer cannot be below it",
-        above: "the model's atmosphere ends at 60 km; above 50 km it no longer has a sky around the observer",
+        above: "the model's atmosphere ends at 100 km; above 50 km it no longer has a sky around the observer",
     },
     Bound {
         parameter: Parameter::Ozone,

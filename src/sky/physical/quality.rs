@@ -57,8 +57,8 @@ impl Quality {
             },
             Quality::Default => Knobs {
                 bins: 16,
-                transmittance_mu: 256,
-                transmittance_r: 64,
+                transmittance_mu: 384,
+                transmittance_r: 128,
                 transmittance_steps: 128,
                 multiple: MultipleScatteringSize {
                     mu_s: 64,

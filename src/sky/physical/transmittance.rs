@@ -24,7 +24,7 @@ use super::spectrum::MAX_BINS;
 
 /// `√(r_top² − r_bottom²)` (m): the length of the horizon ray from the ground to the
 /// top (checked against the radii in the tests).
-const H_TOP_M: f64 = 875_671.171_159_585_5;
+const H_TOP_M: f64 = 1_132_254.388_377_452_9;
 
 #[inline(always)]
 fn h_top() -> f64 {
@@ -215,7 +215,12 @@ mod tests {
     #[test]
     fn spectral_texels_match_the_exponential_path() {
         let atm = Atmosphere::new(3.0, 300.0, 0.1, 0.0, 16);
-        let plain = TransmittanceTable::new(256, 64, 128);
+        let k = crate::sky::physical::Quality::Default.knobs();
+        let plain = TransmittanceTable::new(
+            k.transmittance_mu,
+            k.transmittance_r,
+            k.transmittance_steps,
+        );
         let spectral = plain.clone().with_spectrum(&atm);
         let (mut a, mut b) = ([0.0; MAX_BINS], [0.0; MAX_BINS]);
         for &(h, mu) in &[
@@ -246,7 +251,7 @@ mod tests {
 
     #[test]
     fn zenith_column_equals_the_closed_form() {
-        // ∫₀^60km e^(−h/H) dh = H (1 − e^(−60/H)); the ozone tent holds 15 km.
+        // ∫₀^100km e^(−h/H) dh = H (1 − e^(−100/H)); the ozone tent holds 15 km.
         let d = column_to_top(BOTTOM_RADIUS_M, 1.0, 4000);
         let top = TOP_RADIUS_M - BOTTOM_RADIUS_M;
         let exact = [
