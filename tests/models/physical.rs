@@ -379,9 +379,8 @@ fn daylight_zenith_luminance_lies_between_the_published_fits() {
 }
 
 /// Doubling every table size and sample count (bins 16 → 32) changes the `default` dome
-/// luminance by less than this for the sun from the zenith to 9° below the horizon
-/// (0.97 % there). Deeper twilight converges worse (1.5 % at −12°, 3.2 % at −15°, 7.3 % at
-/// −18°: the multiple-scattering steps, directions and sun texels, about equally);
+/// luminance by less than this for the sun from the zenith to 12° below the horizon
+/// (0.21–0.47 % measured). Deeper twilight converges worse (1.2 % at −15°, 2.8 % at −18°);
 /// measured there and printed, not asserted.
 #[test]
 fn default_quality_converges_in_daylight() {
@@ -400,7 +399,7 @@ fn default_quality_converges_in_daylight() {
             &dome_luminance(&PhysicalSky::new(b.clone(), sun(z, 0.0)).unwrap()),
         );
         println!("θs {z}: default vs doubled {:.3} %", 100.0 * d);
-        if z <= 99.0 {
+        if z <= 102.0 {
             assert!(d < TOLERANCE, "θs {z}: {d}");
         }
     }
