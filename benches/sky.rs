@@ -11,9 +11,9 @@ use domegen::bake::{self, Precision, TextureSpec};
 use domegen::colour::{yxy_to_display_linear_srgb, Tonemap};
 use domegen::frame::{angle_between, sin_cos_zenith};
 use domegen::geometry::dome::{DomeMesh, DomeSpec};
-use domegen::pipeline::dome::{generate, DomeSettings};
 use domegen::sky::preetham::kernel::SkyKernelF32;
 use domegen::sky::{sun_from_degrees, Preetham1999};
+use domegen::{write, DomeSettings, Run};
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 const ROWS: usize = 256;
@@ -81,7 +81,7 @@ fn bench_eval(c: &mut Criterion) {
         bench.iter(|| eval_f32(black_box(&kernel), &zeniths, &table, &mut b))
     });
     // Every instruction-set path this CPU has (domegen::simd), same grid.
-    for &path in domegen::simd::SimdPath::ALL {
+    for &path in domegen::__internal::SimdPath::ALL {
         if !path.is_available() {
             eprintln!("SKIPPED f32 kernel path {}", path.name());
             continue;
@@ -138,7 +138,7 @@ fn bench_dome(c: &mut Criterion) {
             })
         });
         g.bench_function(format!("end_to_end_{m}"), |bench| {
-            bench.iter(|| generate(black_box(&sky), &settings, &path, None).unwrap())
+            bench.iter(|| write(black_box(&sky), &settings, &Run::dome(&path)).unwrap())
         });
     }
     g.finish();
@@ -185,8 +185,8 @@ fn bench_preview(c: &mut Criterion) {
 /// A whole day at 1-minute steps (1440 frames; Golden, CO, at the June solstice), on one
 /// core and on all cores: the time-lapse speed target and the parallel speed-up.
 fn bench_timelapse(c: &mut Criterion) {
-    use domegen::pipeline::timelapse::{run, RunOptions, Sequence, Shard};
     use domegen::solar::Observer;
+    use domegen::timelapse::{run, RunOptions, Sequence, Shard};
     let observer = Observer::with_standard_atmosphere(39.742476, -105.1786, 1830.0).unwrap();
     let sequence = Sequence::new(observer, "2003-06-21", "00:00", "23:59", 60.0, -420).unwrap();
     assert_eq!(sequence.frames().len(), 1440);

@@ -33,16 +33,17 @@
 //! horizon-weighted placement ([`fixed_density`]), and a vertex on the sun
 //! ([`sun_aligned_zeniths`] and the columns turned to the sun's azimuth).
 
+use domegen::__internal as generate;
 use domegen::bake::{self, ColourEncoding, Precision, TextureSpec};
 use domegen::colour::delta_e::{ciede2000, srgb_to_lab};
 use domegen::colour::{linear_to_srgb8, srgb_to_linear, Tonemap};
 use domegen::frame::{angle_between, SkyAngles};
 use domegen::geometry::adaptive::{mesh_with_rings, ring_zeniths_from_density};
 use domegen::geometry::dome::{default_rings, DomeMesh, DomeSpec};
-use domegen::pipeline::dome::{self as generate, DomeSettings, Timings};
-use domegen::pipeline::max_error;
+use domegen::max_error;
 use domegen::sky::preetham::kernel::SkyKernelF32;
 use domegen::sky::{sun_from_degrees, Preetham1999};
+use domegen::{DomeSettings, Run, Timings};
 use rayon::prelude::*;
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::fmt::Write as _;
@@ -809,7 +810,7 @@ fn run_once(config: &Config, fixed: &[f64], path: &Path) -> (Timings, usize, usi
         } => generate_with_mesh(&sky, config, fixed, path),
         _ => {
             let settings = settings_of(config.kind, config.precision);
-            let r = generate::generate(&sky, &settings, path, None).expect("generate");
+            let r = domegen::write(&sky, &settings, &Run::dome(path)).expect("generate");
             (r.timings, r.bytes, r.vertices)
         }
     }
@@ -1075,7 +1076,7 @@ fn markdown(
     let _ = writeln!(
         s,
         "**Time**: median over runs (runs column; {TIMING_ROUNDS} rounds interleaved across all \
-         configurations, fast ones repeated within a round) of `generate::generate` into a \
+         configurations, fast ones repeated within a round) of `domegen::write` into a \
          temporary folder on one thread, sky θs = {}°, φs = {}°, T = {}; \
          stages as `Report.timings` gives them (the total is the median of totals, not the sum of \
          medians; *fastest* is the quickest single run, for comparison on a busy machine). \

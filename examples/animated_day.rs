@@ -9,6 +9,7 @@
 //!
 //! `cargo run --release --example animated_day` (about 10 s).
 
+use domegen::__internal::bake;
 use domegen::bake::ColourEncoding;
 use domegen::colour::linear_to_srgb8;
 use domegen::export::glb::animated::{
@@ -16,11 +17,11 @@ use domegen::export::glb::animated::{
 };
 use domegen::export::glb::DomeContent;
 use domegen::geometry::dome::{DomeMesh, DomeSpec};
-use domegen::pipeline::dome::{bake, DomeSettings};
-use domegen::pipeline::timelapse::animate::{write_animation, AnimateOptions};
-use domegen::pipeline::timelapse::{frame_sky, Sequence};
 use domegen::sky::{Conditions, Model, ModelKind};
 use domegen::solar::Observer;
+use domegen::timelapse::animate::{write_animation, AnimateOptions};
+use domegen::timelapse::{frame_sky, Sequence};
+use domegen::DomeSettings;
 
 #[path = "support/mod.rs"]
 mod support;

@@ -3,10 +3,9 @@
 //!
 //! `cargo run --release --example library_timelapse` → `out/library_timelapse/`.
 
-use domegen::pipeline::dome::DomeSettings;
-use domegen::pipeline::timelapse::{self, RunOptions, Sequence, Shard};
-use domegen::sky::{Conditions, Model, ModelKind};
 use domegen::solar::Observer;
+use domegen::timelapse::{self, RunOptions, Sequence, Shard};
+use domegen::{Conditions, DomeSettings, Model, ModelKind};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out_dir = std::path::PathBuf::from("out/library_timelapse");

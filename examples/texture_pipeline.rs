@@ -12,8 +12,8 @@
 use domegen::bake::{self, Precision, TextureSpec};
 use domegen::colour::Tonemap;
 use domegen::geometry::dome::DomeSpec;
-use domegen::pipeline::dome::{generate, DomeSettings, Timings};
 use domegen::sky::{sun_from_degrees, Preetham1999};
+use domegen::{write, DomeSettings, Run, Timings};
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::ImageEncoder;
 use std::time::Duration;
@@ -25,7 +25,7 @@ fn machine() -> String {
     format!(
         "{}, simd path {}",
         support::cpu_cores(),
-        domegen::simd::simd_path()
+        domegen::__internal::simd_path()
     )
 }
 
@@ -128,7 +128,7 @@ fn main() {
     };
     let mut stages: Vec<Timings> = Vec::new();
     let t = median_ms(runs, || {
-        stages.push(generate(&sky, &settings, &path, None).unwrap().timings);
+        stages.push(write(&sky, &settings, &Run::dome(&path)).unwrap().timings);
     });
     let stage = |f: fn(&Timings) -> Duration| {
         median(stages.iter().map(|s| f(s).as_secs_f64() * 1e3).collect())
@@ -145,8 +145,8 @@ fn main() {
     );
 
     // The textured 1440-frame day (Golden, CO, June solstice), as in benches/sky.rs.
-    use domegen::pipeline::timelapse::{run, RunOptions, Sequence, Shard};
     use domegen::solar::Observer;
+    use domegen::timelapse::{run, RunOptions, Sequence, Shard};
     let observer = Observer::with_standard_atmosphere(39.742476, -105.1786, 1830.0).unwrap();
     let sequence = Sequence::new(observer, "2003-06-21", "00:00", "23:59", 60.0, -420).unwrap();
     let tex = TextureSpec::new(512, 128).unwrap();

@@ -6,9 +6,8 @@
 use domegen::bake::ColourEncoding;
 use domegen::colour::Tonemap;
 use domegen::geometry::dome::DomeSpec;
-use domegen::pipeline::dome::{generate, DomeSettings};
-use domegen::pipeline::outputs::PreviewOutput;
-use domegen::sky::{sun_from_degrees, Preetham1999};
+use domegen::sky::Preetham1999;
+use domegen::{sun_from_degrees, DomeSettings, PreviewOutput, Run};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all("out")?;
@@ -25,12 +24,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         path: "out/example_dome.png".into(),
         side: 384,
     };
-    let report = generate(
-        &sky,
-        &settings,
-        "out/example_dome.glb".as_ref(),
-        Some(&preview),
-    )?;
+    let run = Run::dome("out/example_dome.glb").with(preview);
+    let report = domegen::write(&sky, &settings, &run)?;
     println!(
         "wrote {}: {} vertices, {} triangles, {} bytes; zenith Y = {:.3} kcd/m²",
         report.path.display(),

@@ -3,11 +3,28 @@
 //! Bakes physically based daylight skies into hemisphere sky-dome glTF binaries
 //! (`.glb`), textures, HDR environment maps and time-lapse sequences. The default sky is
 //! Preetham, Shirley & Smits 1999 ("A Practical Analytic Model for Daylight",
-//! SIGGRAPH 1999); every model sits behind one seam, [`sky::SkyModel`].
+//! SIGGRAPH 1999); every model sits behind one seam, [`SkyModel`].
 //!
-//! Folders follow the design (dependencies point down the list, never up):
-//! - [`pipeline`]: whole jobs — one dome with its extra outputs, a time-lapse;
-//! - [`export`]: file formats and the one verified write path (`stage`);
+//! One dome is a [`Model`] (a [`ModelKind`] under [`Conditions`]), the sky of one sun
+//! ([`sun_from_degrees`]), the [`DomeSettings`] of the file and a [`Run`] (the `.glb`,
+//! then any extra output: [`PreviewOutput`], [`EnvironmentOutput`], [`OsgtOutput`], and
+//! the [`Parts`] the dome holds), written by [`write`], which returns a [`Report`]:
+//!
+//! ```no_run
+//! use domegen::{sun_from_degrees, Conditions, DomeSettings, Model, ModelKind, Run};
+//! let model = Model::new(ModelKind::Preetham1999, Conditions::default())?;
+//! let sky = model.sky(sun_from_degrees(30.0, 90.0))?;
+//! let report = domegen::write(sky.as_ref(), &DomeSettings::default(), &Run::dome("sky.glb"))?;
+//! println!("{} vertices", report.vertices);
+//! # Ok::<(), domegen::Error>(())
+//! ```
+//!
+//! A sequence goes through [`timelapse::run`]; the cheapest tessellation meeting a
+//! colour-error bound through [`max_error`]. Every failure is an [`Error`]; an input out
+//! of range is a [`ParameterError`] naming its [`Parameter`].
+//!
+//! The modules below hold the building blocks (dependencies point down the list):
+//! - [`export`]: the file formats (`.glb`, `.png`, `.osgt`, `.hdr`/`.exr`);
 //! - [`render`]: the preview chart and the terrain's perspective view;
 //! - [`bake`]: sky → vertex colours, textures, environment maps (rows in parallel);
 //! - [`aerial`]: Preetham 1999 §5 aerial perspective and terrain lighting;
@@ -17,45 +34,59 @@
 //! - [`sun`]: the sun's light — spectral transmittance, illuminance, colour, disc;
 //! - [`solar`]: the sun's position from date, time and place;
 //! - [`colour`]: XYZ → display → linear sRGB, tone maps, the sRGB curve, CIEDE2000;
-//! - [`math`], [`simd`], [`frame`], [`error`]: f32 elementary functions, run-time SIMD
-//!   dispatch, the frame and angles, the error type (these depend on nothing else here).
-//!
-//! ```no_run
-//! use domegen::{bake::ColourEncoding, colour::Tonemap, geometry::dome::DomeSpec};
-//! use domegen::pipeline::dome::{generate, DomeSettings};
-//! use domegen::sky::{sun_from_degrees, Conditions, Model, ModelKind};
-//! let model = Model::new(ModelKind::Preetham1999, Conditions::default())?;
-//! let sky = model.sky(sun_from_degrees(30.0, 90.0))?;
-//! let settings = DomeSettings {
-//!     dome: DomeSpec::new(64, None, 500.0, false)?,
-//!     texture: None,
-//!     colour_encoding: ColourEncoding::Float,
-//!     tonemap: Tonemap::Seed,
-//!     exposure_ev: 0.0,
-//!     precision: Default::default(),
-//! };
-//! let report = generate(sky.as_ref(), &settings, "sky.glb".as_ref(), None)?;
-//! println!("{} vertices", report.vertices);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
-//! ```
+//! - [`frame`], [`error`]: the frame and angles, the error types.
 #![deny(missing_docs)]
+
+// The command (`src/cli/`) is part of the library so that it can use the crate's
+// internal modules; its files name the library `domegen::`, as a user of it would.
+extern crate self as domegen;
 
 pub mod aerial;
 pub mod bake;
+mod cli;
 pub mod colour;
 pub mod error;
 pub mod export;
 pub mod frame;
 pub mod geometry;
-pub mod math;
-pub mod pipeline;
+mod math;
+mod pipeline;
 pub mod render;
-pub mod simd;
+mod simd;
 pub mod sky;
 pub mod solar;
 pub mod sun;
 
+pub use bake::environment::EnvironmentSpec;
+pub use bake::{ColourEncoding, Precision, TextureSpec};
+pub use colour::Tonemap;
 pub use error::{Error, Parameter, ParameterError};
+pub use geometry::dome::DomeSpec;
+pub use pipeline::assemble::Parts;
+pub use pipeline::dome::{write, Report, Timings};
+pub use pipeline::outputs::{EnvironmentOutput, GlbOutput, OsgtOutput, Output, PreviewOutput, Run};
+pub use pipeline::settings::DomeSettings;
+pub use pipeline::terrain::TerrainRequest;
+pub use pipeline::{max_error, timelapse};
+pub use sky::{sun_from_degrees, Conditions, Model, ModelKind, SkyModel};
+
+/// The `domegen` command's entry point (`src/main.rs` calls it): parses the process's
+/// arguments, runs the job and returns its exit code (2 = usage, 1 = failure).
+#[doc(hidden)]
+pub fn cli_main() -> std::process::ExitCode {
+    cli::main()
+}
+
+/// What the repository's own benchmarks, examples and tests measure below the library's
+/// surface: the instruction-set paths of the f32 kernels, the bake stage alone, and a
+/// dome written on a mesh of the caller's (the accuracy example's prototype meshes).
+/// Not part of the API.
+#[doc(hidden)]
+pub mod __internal {
+    pub use crate::pipeline::baked::{bake, Baked};
+    pub use crate::pipeline::dome::write_dome_file;
+    pub use crate::simd::{simd_path, SimdPath, LANES};
+}
 
 /// The library's property tests: `cases` cases on a fixed seed, `DOMEGEN_PROPTEST_SEED`
 /// when set (a u64), else `default_seed`, printed with `name`. Failures are still

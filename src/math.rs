@@ -3,6 +3,7 @@
 //! 1–2 ulp of f64 on its stated range (tested below); none calls libm, so loops over
 //! them compile to SIMD instructions.
 
+#[cfg(test)]
 const LOG2E: f32 = std::f32::consts::LOG2_E;
 /// Round-to-nearest by adding and subtracting 1.5·2²³ (vectorises; no libm call).
 const ROUND_MAGIC: f32 = 12_582_912.0;
@@ -26,6 +27,7 @@ pub fn split_exp2_in_range(x: f32) -> (f32, f32) {
     (f32::from_bits(n_bits.wrapping_add(127) << 23), f)
 }
 
+#[cfg(test)]
 /// `q(f) = (2^f − 1) / f` on |f| ≤ ½: degree-5 Chebyshev fit (coefficients in
 /// `tests/reference/fit_exp2.py`), relative error of `f·q(f)` ≈ 1.3e-8 before f32 rounding.
 #[inline(always)]
@@ -46,6 +48,7 @@ pub fn exp2m1_over_f_at<const LEVEL: u8>(f: f32) -> f32 {
     m(q, f, 6.931_472e-1)
 }
 
+#[cfg(test)]
 /// `2^x` in f32 (≈ 1 ulp), branch-free.
 #[inline(always)]
 pub fn exp2_f32(x: f32) -> f32 {
@@ -53,20 +56,16 @@ pub fn exp2_f32(x: f32) -> f32 {
     scale + scale * (f * exp2m1_over_f(f))
 }
 
-/// `2^x` for x known to lie in [−126, 127] (no clamp): the Perez `e^(Dγ)` terms,
-/// whose argument `D·log₂e·γ` lies in [−12, 0] over the whole domain.
-#[inline(always)]
-pub fn exp2_in_range(x: f32) -> f32 {
-    exp2_in_range_at::<{ crate::simd::BASE }>(x)
-}
-
-/// [`exp2_in_range`] at a code level of [`crate::simd`].
+/// `2^x` for x known to lie in [−126, 127] (no clamp), at a code level of
+/// [`crate::simd`]: the Perez `e^(Dγ)` terms, whose argument `D·log₂e·γ` lies in
+/// [−12, 0] over the whole domain.
 #[inline(always)]
 pub fn exp2_in_range_at<const LEVEL: u8>(x: f32) -> f32 {
     let (scale, f) = split_exp2_in_range(x);
     crate::simd::madd::<LEVEL>(scale, f * exp2m1_over_f_at::<LEVEL>(f), scale)
 }
 
+#[cfg(test)]
 /// `2^x − 1` in f32, keeping relative precision for small |x|, branch-free.
 #[inline(always)]
 pub fn exp2m1_f32(x: f32) -> f32 {
@@ -80,18 +79,21 @@ pub fn exp2m1_f32_at<const LEVEL: u8>(x: f32) -> f32 {
     crate::simd::madd::<LEVEL>(scale, f * exp2m1_over_f_at::<LEVEL>(f), scale - 1.0)
 }
 
+#[cfg(test)]
 /// `e^x` in f32 (≈ 1–2 ulp on [−87, 88]), branch-free.
 #[inline(always)]
 pub fn exp_f32(x: f32) -> f32 {
     exp2_f32(x * LOG2E)
 }
 
+#[cfg(test)]
 /// `e^x − 1` in f32, keeping relative precision for small |x|, branch-free.
 #[inline(always)]
 pub fn expm1_f32(x: f32) -> f32 {
     exp2m1_f32(x * LOG2E)
 }
 
+#[cfg(test)]
 /// `asin x` for x in [0, 1] in f32 (Cephes `asinf` minimax, ≈ 2.5e-7 relative), branch-free.
 #[inline(always)]
 pub fn asin_f32(x: f32) -> f32 {

@@ -21,7 +21,7 @@ fn names(cell: &str) -> Vec<String> {
 }
 
 /// The table's rows in order: (modules of the row, what they may depend on). "everything
-/// below" is every module of the later rows; the binary's row (`cli/`) is left out.
+/// below" is every module of the later rows; the command's row (`cli/`) is left out.
 fn allowed() -> Vec<(Vec<String>, BTreeSet<String>)> {
     let text = std::fs::read_to_string(root().join("ARCHITECTURE.md")).unwrap();
     let table = text
@@ -37,7 +37,7 @@ fn allowed() -> Vec<(Vec<String>, BTreeSet<String>)> {
         if cells.len() != 3 || cells[0].contains("---") || cells[0].contains("folder / module") {
             continue;
         }
-        if cells[0].contains("(bin)") {
+        if cells[0].contains("`cli/`") {
             continue;
         }
         rows.push((names(cells[0]), cells[2].to_string()));
@@ -55,7 +55,7 @@ fn allowed() -> Vec<(Vec<String>, BTreeSet<String>)> {
 }
 
 /// The library's top-level modules: `src/*.rs` and `src/*/` but `lib.rs`, `main.rs` and
-/// the binary's `cli/`.
+/// the command's `cli/` (which names the library `domegen::`, as a user would).
 fn top_level() -> BTreeSet<String> {
     std::fs::read_dir(root().join("src"))
         .unwrap()

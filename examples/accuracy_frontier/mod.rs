@@ -5,11 +5,11 @@
 //! with the library's adapted placement ([`Placement::Adapted`]: rings by curvature, a
 //! ring and a column through the sun) against the smallest uniform M × round(M/4) dome
 //! meeting it ([`Placement::Uniform`]), both judged on the same probes
-//! ([`domegen::pipeline::max_error::Probes`]); the figures are those of the probes twice
+//! ([`domegen::max_error::Probes`]); the figures are those of the probes twice
 //! as dense on which each winner is re-judged.
 
 use domegen::colour::Tonemap;
-use domegen::pipeline::max_error::{cheapest, MaxError, Placement, Tessellation};
+use domegen::max_error::{cheapest, MaxError, Placement, Tessellation};
 use domegen::sky::{sun_from_degrees, Preetham1999, SkyModel};
 use std::fmt::Write as _;
 use std::time::Instant;

@@ -16,6 +16,7 @@ use domegen::pipeline::timelapse;
 use domegen::sky::{self, Conditions, Model, ModelKind};
 use domegen::solar::{Observer, UtcDateTime};
 use domegen::{Error, Parameter, ParameterError};
+use std::process::ExitCode;
 
 mod flags;
 mod help;
@@ -559,4 +560,38 @@ fn man_page(command: Option<&str>) -> Result<String, String> {
         .render(&mut out)
         .map_err(|e| format!("writing the manual page: {e}"))?;
     Ok(String::from_utf8_lossy(&out).into_owned())
+}
+
+/// The `domegen` command: parses the process's arguments, runs the job, prints its
+/// line or its error, and returns the exit code (2 = usage, 1 = failure).
+pub(crate) fn main() -> ExitCode {
+    // Ctrl-C, SIGTERM and SIGHUP remove the run's temporary files and locks.
+    if let Err(e) = crate::export::interrupt::install() {
+        eprintln!("warning: cannot handle signals ({e}); an interrupted run may leave temporary files for the next run to sweep");
+    }
+    let job = match parse() {
+        Ok(job) => job,
+        Err(Exit::Clap(e)) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+        Err(Exit::Usage(msg)) => {
+            eprintln!("error: {msg}");
+            return ExitCode::from(2);
+        }
+    };
+    match run(&job) {
+        Ok(line) => {
+            println!("{line}");
+            ExitCode::SUCCESS
+        }
+        Err(e) if e.is_usage() => {
+            eprintln!("error: {}", describe(&e));
+            ExitCode::from(2)
+        }
+        Err(e) => {
+            eprintln!("error: {}", describe(&e));
+            ExitCode::from(1)
+        }
+    }
 }

@@ -3,7 +3,7 @@
 use super::{Args, ModelPlan};
 use domegen::geometry::terrain::{TerrainError, TerrainSource};
 use domegen::pipeline::budget::Estimate;
-use domegen::pipeline::dome::{self as generate, DomeSettings, TerrainRequest};
+use domegen::pipeline::dome::{DomeSettings, TerrainRequest};
 use domegen::pipeline::outputs::{EnvironmentOutput, PreviewOutput, Run};
 use domegen::{Error, Parameter, ParameterError};
 
@@ -61,7 +61,7 @@ pub(super) fn run_single(args: &Args) -> Result<String, Error> {
         .terrain
         .as_ref()
         .is_some_and(|t| t.eye.is_none());
-    let r = generate::generate_with(args.sky.as_ref(), &args.settings, &args.run)
+    let r = domegen::write(args.sky.as_ref(), &args.settings, &args.run)
     .map_err(|e| {
         // The eye was derived, not typed: say so, and from what.
         let p = match e {

@@ -58,11 +58,6 @@ pub fn shard_lock_name(k: usize, n: usize) -> String {
     format!(".domegen-shard-{k}-of-{n}.lock")
 }
 
-/// Whether `name` is one of domegen's lock files.
-pub fn is_lock_name(name: &str) -> bool {
-    name == LOCK_NAME || (name.starts_with(super::stage::TEMP_PREFIX) && name.ends_with(".lock"))
-}
-
 fn io(context: String) -> impl FnOnce(std::io::Error) -> Error {
     move |source| Error::Io { context, source }
 }
@@ -523,9 +518,6 @@ pub struct FolderLock {
     role: Vec<LockFile>,
     main: Option<LockFile>,
     _release: interrupt::Registered,
-    /// Stale temporary files removed, and files restored from a killed run's commit,
-    /// when the lock was taken.
-    pub swept: Vec<PathBuf>,
 }
 
 /// How long a run waits for another run's momentary hold (a sweep, a commit).
@@ -537,10 +529,9 @@ impl FolderLock {
     /// (exit 2).
     pub fn acquire(dir: &Path, mode: Mode) -> Result<Self, Error> {
         let folder = Folder::open(dir)?;
-        let mut swept = Vec::new();
         let main = match take(&folder, LOCK_NAME, Want::Exclusive, Duration::ZERO)? {
             Ok(main) => {
-                swept = recover_and_sweep(&folder);
+                recover_and_sweep(&folder);
                 main.file
                     .lock_shared()
                     .map_err(io(format!("locking {}", main.shown.display())))?;
@@ -689,7 +680,6 @@ impl FolderLock {
             role,
             main: Some(main),
             _release: release,
-            swept,
         })
     }
 

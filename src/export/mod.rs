@@ -5,9 +5,9 @@
 
 pub mod environment;
 pub mod glb;
-pub mod interrupt;
-pub mod lock;
+pub(crate) mod interrupt;
+pub(crate) mod lock;
 pub mod osgt;
 pub mod png;
-pub mod safe_fs;
-pub mod stage;
+pub(crate) mod safe_fs;
+pub(crate) mod stage;

@@ -6,7 +6,6 @@ use super::settings::DomeSettings;
 use crate::bake::sun_disc::DiscOverlay;
 use crate::bake::{self, Precision};
 use crate::error::Error;
-use crate::export::glb::{DomeContent, TextureContent};
 use crate::export::osgt::Scene;
 use crate::export::png;
 use crate::geometry::dome::DomeMesh;
@@ -96,20 +95,6 @@ pub fn provenance(
     m
 }
 
-/// [`provenance`] plus what the bake decided: for an HDR texture, how to recover
-/// absolute luminance from it.
-pub fn provenance_of(
-    sky: &dyn SkyModel,
-    settings: &DomeSettings,
-    baked: &Baked,
-) -> serde_json::Map<String, serde_json::Value> {
-    let mut m = provenance(sky, settings);
-    if let Some(hdr) = hdr_extras(baked) {
-        m.insert("hdr".into(), hdr);
-    }
-    m
-}
-
 /// The `hdr` entry of the extras for an HDR bake: how to recover absolute luminance.
 pub fn hdr_extras(baked: &Baked) -> Option<serde_json::Value> {
     baked.hdr_strength.map(|strength| {
@@ -168,29 +153,6 @@ pub fn bake(
             hdr_strength: None,
             png_time: Duration::ZERO,
         }),
-    }
-}
-
-/// The file content for a baked dome.
-pub fn content<'a>(
-    mesh: &'a DomeMesh,
-    baked: &'a Baked,
-    settings: &DomeSettings,
-    extras: &'a serde_json::Map<String, serde_json::Value>,
-) -> DomeContent<'a> {
-    DomeContent {
-        mesh,
-        colours: baked.colours.as_deref(),
-        colour_encoding: settings.colour_encoding,
-        texture: baked.texture.as_ref().map(|(pixels, png)| TextureContent {
-            png,
-            pixels,
-            hdr_strength: baked.hdr_strength,
-        }),
-        extras,
-        terrain: None,
-        sun_light: None,
-        sun_disc: None,
     }
 }
 

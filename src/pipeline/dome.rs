@@ -7,7 +7,7 @@
 //! asked for.
 
 use super::assemble::assemble;
-use super::outputs::{PreviewOutput, Run};
+use super::outputs::Run;
 use crate::error::Error;
 use crate::export::lock;
 use crate::export::stage::{self, Target, Transaction};
@@ -16,11 +16,11 @@ use crate::sky::SkyModel;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-pub use super::assemble::{Assembled, Parts};
-pub use super::baked::{bake, hdr_extras, osgt_scene, preview, provenance, provenance_of, Baked};
-pub use super::settings::DomeSettings;
-pub use super::sun::{disc_extras, BakedDisc, SunLightNode};
-pub use super::terrain::{bake_terrain, BakedTerrain, TerrainRequest};
+pub(crate) use super::assemble::Parts;
+pub(crate) use super::baked::provenance;
+pub(crate) use super::settings::DomeSettings;
+pub(crate) use super::sun::SunLightNode;
+pub(crate) use super::terrain::TerrainRequest;
 
 /// Wall time of each stage.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -59,17 +59,17 @@ pub struct Report {
     pub timings: Timings,
 }
 
-/// Bakes `sky` on an existing mesh and writes the `.glb` alone through the one
-/// write path (checked, staged, read back, verified, committed), timing each stage
-/// (tessellation is the caller's and left at zero). For callers that bring their own
-/// mesh, such as the accuracy example. Returns the timings and the file size.
+/// Bakes `sky` on an existing `mesh` and writes the `.glb` alone through the one write
+/// path, timing each stage (tessellation is the caller's and left at zero): for callers
+/// that bring their own mesh, such as the accuracy example. Returns the timings and the
+/// file size.
 pub fn write_dome_file(
     sky: &dyn SkyModel,
     mesh: &DomeMesh,
     settings: &DomeSettings,
     path: &Path,
 ) -> Result<(Timings, usize), Error> {
-    let mut report = generate_on(sky, Some(mesh), settings, &Run::dome(path), &[])?;
+    let mut report = write_on(sky, Some(mesh), settings, &Run::dome(path), &[])?;
     report.timings.tessellate = Duration::ZERO;
     Ok((report.timings, report.bytes))
 }
@@ -84,34 +84,18 @@ fn lock_folders(targets: &[Target]) -> Result<Vec<lock::FolderLock>, Error> {
     lock::acquire_all(&dirs)
 }
 
-/// Generates one dome file (and optionally its preview); see [`generate_with`].
-pub fn generate(
-    sky: &dyn SkyModel,
-    settings: &DomeSettings,
-    path: &Path,
-    preview: Option<&PreviewOutput>,
-) -> Result<Report, Error> {
-    let mut run = Run::dome(path);
-    if let Some(p) = preview {
-        run = run.with(p.clone());
-    }
-    generate_with(sky, settings, &run)
+/// Writes every output of `run` for `sky` with `settings`: the dome's `.glb` and each
+/// extra file. Every output path is checked before any work ([`Run`]'s refusals, then
+/// every path at once); each file is written to a temporary file beside its target,
+/// read back and verified, and the files appear only if every step succeeded, together.
+/// The [`Report`] is about the `.glb`.
+pub fn write(sky: &dyn SkyModel, settings: &DomeSettings, run: &Run) -> Result<Report, Error> {
+    write_on(sky, None, settings, run, &[])
 }
 
-/// Writes every output of `run`. Every output path is checked before any work
-/// ([`Run::plan`]); the files appear only if every step, including read-back
-/// verification of each, succeeded, and they appear together.
-pub fn generate_with(
-    sky: &dyn SkyModel,
-    settings: &DomeSettings,
-    run: &Run,
-) -> Result<Report, Error> {
-    generate_on(sky, None, settings, run, &[])
-}
-
-/// [`generate_with`] on `mesh` (`None`: `settings.dome`'s, built after the paths are
-/// checked; a `--max-error` mesh's spec must be `settings.dome`), `more_extras` added.
-pub fn generate_on(
+/// [`write`] on `mesh` (`None`: `settings.dome`'s, built after the paths are checked; a
+/// searched mesh's spec must be `settings.dome`), `more_extras` added to the provenance.
+pub(crate) fn write_on(
     sky: &dyn SkyModel,
     mesh: Option<&DomeMesh>,
     settings: &DomeSettings,
@@ -122,9 +106,9 @@ pub fn generate_on(
     write_planned(sky, mesh, settings, run, &planned, more_extras)
 }
 
-/// [`generate_on`] for a run already planned ([`Run::plan`], one target per output):
+/// [`write_on`] for a run already planned ([`Run::plan`], one target per output):
 /// locks the folders, assembles the dome, stages every output and commits them together.
-pub fn write_planned(
+pub(crate) fn write_planned(
     sky: &dyn SkyModel,
     mesh: Option<&DomeMesh>,
     settings: &DomeSettings,

@@ -2,13 +2,13 @@
 //! ([`timelapse`]). Both assemble their domes through [`assemble`] and write through
 //! [`crate::export::stage`]; a run's files are data ([`outputs`]).
 
-pub mod assemble;
-pub mod baked;
-pub mod budget;
-pub mod dome;
+pub(crate) mod assemble;
+pub(crate) mod baked;
+pub(crate) mod budget;
+pub(crate) mod dome;
 pub mod max_error;
-pub mod outputs;
-pub mod settings;
-pub mod sun;
-pub mod terrain;
+pub(crate) mod outputs;
+pub(crate) mod settings;
+pub(crate) mod sun;
+pub(crate) mod terrain;
 pub mod timelapse;

@@ -433,7 +433,7 @@ fn outside_the_domain_is_refused() {
 /// read-back verification.
 #[test]
 fn minimal_large_and_extreme_meshes_write_and_verify() {
-    use domegen::pipeline::dome::{generate, DomeSettings};
+    use domegen::{write, DomeSettings, Run};
     let dir = tempfile::tempdir().unwrap();
     let sky = Preetham1999::new(3.0, sun_from_degrees(45.0, 180.0)).unwrap();
     for (m, n, r, name) in [
@@ -451,7 +451,7 @@ fn minimal_large_and_extreme_meshes_write_and_verify() {
             precision: Default::default(),
         };
         let path = dir.path().join(name);
-        let report = generate(&sky, &settings, &path, None).unwrap();
+        let report = write(&sky, &settings, &Run::dome(&path)).unwrap();
         assert_eq!(report.vertices as u64, settings.dome.vertex_count());
         let (doc, _, _) = gltf::import(&path).unwrap();
         let prim = doc.meshes().next().unwrap().primitives().next().unwrap();
@@ -620,7 +620,7 @@ fn bounded_inputs() -> Vec<Bounded> {
         50.0,
         closed,
         "0.1 ≤ ΔE00 ≤ 50",
-        Box::new(|x| domegen::pipeline::max_error::MaxError::new(x).err()),
+        Box::new(|x| domegen::max_error::MaxError::new(x).err()),
         whole,
     );
     f(
@@ -687,8 +687,7 @@ fn bounded_inputs() -> Vec<Bounded> {
         "1 s to 24 h",
         Box::new(|x| {
             let o = Observer::new(0.0, 0.0, 0.0, 1000.0, 10.0).unwrap();
-            domegen::pipeline::timelapse::Sequence::new(o, "2020-03-20", "00:00", "00:00", x, 0)
-                .err()
+            domegen::timelapse::Sequence::new(o, "2020-03-20", "00:00", "00:00", x, 0).err()
         }),
         whole,
     );
@@ -698,7 +697,7 @@ fn bounded_inputs() -> Vec<Bounded> {
         3600.0,
         closed,
         "0.01 to 3600",
-        Box::new(|x| domegen::pipeline::timelapse::animate::check_rate(x).err()),
+        Box::new(|x| domegen::timelapse::animate::check_rate(x).err()),
         whole,
     );
     let noon = UtcDateTime::new(2020, 3, 20, 12, 0, 0.0).unwrap();

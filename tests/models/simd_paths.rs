@@ -8,13 +8,13 @@
 //!   |Δ| ≤ 2e-6, and ≤ 1e-5 of the largest channel where that exceeds 1e-2;
 //! - Hosek–Wilkie XYZ: |Δ| ≤ 1e-6 of the magnitude of the terms eq. 9 sums.
 //!
-//! Rows of 70 directions: two full blocks of [`domegen::simd::LANES`] (32) and a padded
+//! Rows of 70 directions: two full blocks of [`domegen::__internal::LANES`] (32) and a padded
 //! remainder, so both code paths of each kernel run.
 
+use domegen::__internal::SimdPath;
 use domegen::bake::display_linear_rgb;
 use domegen::colour::{DisplayF32, Tonemap};
 use domegen::frame::SkyAngles;
-use domegen::simd::SimdPath;
 use domegen::sky::hosek_wilkie::kernel::{column, HosekKernelF32};
 use domegen::sky::hosek_wilkie::HosekWilkie2012;
 use domegen::sky::preetham::kernel::SkyKernelF32;
@@ -57,7 +57,7 @@ fn paths() -> Vec<SimdPath> {
     eprintln!(
         "testing simd paths {:?}; detected {}",
         have.iter().map(|p| p.name()).collect::<Vec<_>>(),
-        domegen::simd::simd_path()
+        domegen::__internal::simd_path()
     );
     have
 }

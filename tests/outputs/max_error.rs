@@ -9,7 +9,7 @@ use domegen::colour::delta_e::{ciede2000, srgb_to_lab};
 use domegen::colour::Tonemap;
 use domegen::frame::SkyAngles;
 use domegen::geometry::dome::DomeMesh;
-use domegen::pipeline::max_error::{cheapest, MaxError, Placement};
+use domegen::max_error::{cheapest, MaxError, Placement};
 use domegen::sky::hosek_wilkie::HosekWilkie2012;
 use domegen::sky::{sun_from_degrees, Preetham1999, SkyModel};
 use std::process::Command;

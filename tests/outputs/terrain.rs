@@ -651,9 +651,8 @@ fn perspective_view_shows_baked_terrain_below_and_the_dome_above() {
 #[test]
 fn no_output_of_a_dome_replaces_its_heightmap() {
     use domegen::bake::ColourEncoding;
-    use domegen::pipeline::dome::TerrainRequest;
-    use domegen::pipeline::dome::{generate_with, DomeSettings, Parts};
-    use domegen::pipeline::outputs::{PreviewOutput, Run};
+    use domegen::{write, DomeSettings, Parts, TerrainRequest};
+    use domegen::{PreviewOutput, Run};
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let img = image::GrayImage::from_fn(9, 9, |c, r| image::Luma([(r * 9 + c) as u8]));
@@ -695,7 +694,7 @@ fn no_output_of_a_dome_replaces_its_heightmap() {
         ("sky.glb", Some("link.png")),
         ("hard.png", None),
     ] {
-        let e = generate_with(&sky, &settings, &run(dome, preview)).unwrap_err();
+        let e = write(&sky, &settings, &run(dome, preview)).unwrap_err();
         let msg = e.to_string();
         assert!(e.is_usage(), "{msg}");
         assert!(
@@ -705,6 +704,6 @@ fn no_output_of_a_dome_replaces_its_heightmap() {
         assert_eq!(std::fs::read(&hm).unwrap(), bytes, "{dome} {preview:?}");
         assert!(!d.join("sky.glb").exists());
     }
-    generate_with(&sky, &settings, &run("sky.glb", Some("p.png"))).unwrap();
+    write(&sky, &settings, &run("sky.glb", Some("p.png"))).unwrap();
     assert_eq!(std::fs::read(&hm).unwrap(), bytes);
 }

@@ -1,7 +1,7 @@
 //! Outputs as data: one [`Output`] per file format a dome is written to, each in its own
 //! file, knowing its path, what it refuses, how its content is made from the
 //! [`Assembled`] dome and how it is encoded, staged and verified. A [`Run`] is a list
-//! of them and the parts the `.glb` holds; [`super::dome::generate_on`] plans every
+//! of them and the parts the `.glb` holds; [`crate::write`] plans every
 //! path once and walks the list.
 //!
 //! Adding a format is its own file here, its `mod` line below, and the flag that pushes
@@ -35,8 +35,9 @@ pub struct Staged {
     pub verify: Duration,
 }
 
-/// One file of a run.
-pub trait Output: std::fmt::Debug + Send + Sync {
+/// One file of a run: implemented by this crate's formats ([`GlbOutput`],
+/// [`PreviewOutput`], [`EnvironmentOutput`], [`OsgtOutput`]) alone.
+pub trait Output: sealed::Sealed + std::fmt::Debug + Send + Sync {
     /// What the file is, for messages and summaries ("dome", "preview", …).
     fn kind(&self) -> &'static str;
     /// Where it goes.
@@ -50,13 +51,23 @@ pub trait Output: std::fmt::Debug + Send + Sync {
         Ok(())
     }
     /// Makes the content from `dome`, encodes it and stages it in `tx` at `target` with
-    /// its read-back check.
+    /// its read-back check (the crate's write path calls it).
+    #[doc(hidden)]
     fn stage(
         &self,
         dome: &Assembled<'_>,
         tx: &mut Transaction,
         target: &Target,
     ) -> Result<Staged, Error>;
+}
+
+mod sealed {
+    /// The formats [`super::Output`] is implemented for.
+    pub trait Sealed {}
+    impl Sealed for super::GlbOutput {}
+    impl Sealed for super::PreviewOutput {}
+    impl Sealed for super::EnvironmentOutput {}
+    impl Sealed for super::OsgtOutput {}
 }
 
 /// A run: the files to write and what the dome holds beside the sky.
@@ -108,7 +119,7 @@ impl Run {
 
     /// Checks the settings and parts, every output's refusals, then every path at once
     /// ([`stage::plan_with_inputs`]): one target per output, in order.
-    pub fn plan(&self, settings: &DomeSettings) -> Result<Vec<Target>, Error> {
+    pub(crate) fn plan(&self, settings: &DomeSettings) -> Result<Vec<Target>, Error> {
         self.parts.check(settings)?;
         for o in &self.outputs {
             o.refuse(settings, &self.parts)?;
