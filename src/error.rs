@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 /// An input quantity of the library that can be out of range.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Parameter {
     /// Atmospheric turbidity T (dimensionless).
     Turbidity,
@@ -149,6 +150,7 @@ impl fmt::Display for Parameter {
 /// A parameter outside its valid domain, caught once in a constructor.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{parameter} {value} is outside the allowed range {allowed}: {why}")]
+#[non_exhaustive]
 pub struct ParameterError {
     /// Which quantity.
     pub parameter: Parameter,
@@ -179,6 +181,7 @@ impl ParameterError {
 
 /// Everything that can go wrong building or viewing a terrain.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum TerrainError {
     /// An input of the existing kinds (e.g. [`crate::error::Parameter::GroundAlbedo`]).
     #[error(transparent)]
@@ -220,6 +223,7 @@ impl TerrainError {
 
 /// Everything that can go wrong when producing a dome.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// An input outside its domain.
     #[error(transparent)]

@@ -52,6 +52,7 @@ impl Default for AlbedoRamp {
 
 /// Ground albedo of the terrain (linear RGB reflectances in [0, 1]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Albedo {
     /// One reflectance everywhere.
     Constant([f64; 3]),

@@ -26,6 +26,7 @@ use sun_disc::DiscOverlay;
 
 /// How `COLOR_0` is stored in the file. Values are linear in every case.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum ColourEncoding {
     /// 32-bit float `VEC3` (the default): the baked value exactly.
     #[default]
@@ -67,6 +68,7 @@ impl ColourEncoding {
 
 /// The arithmetic a bake evaluates the sky in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum Precision {
     /// The vectorised f32 kernel of [`crate::sky::preetham::kernel`] (the default): within 2e-6 of the
     /// f64 path in linear RGB over the whole domain (see `tests/models/fast_path.rs`).

@@ -71,6 +71,7 @@ pub fn clamp_unit(rgb: [f64; 3]) -> [f64; 3] {
 /// on luminance only (chromaticity is kept) and takes `L = 2^EV · Y / 25 kcd/m²`
 /// (see [`Display`]), so a luminance of 25 kcd/m² — a bright clear zenith — is `L = 1`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum Tonemap {
     /// The seed article's curve `Y' = 1 − exp(−L)` (the article misprints it as
     /// `1 − e^(−1/25)·Y`, which goes negative). Maps [0, ∞) onto [0, 1).

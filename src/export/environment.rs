@@ -6,6 +6,7 @@ use image::Rgb32FImage;
 
 /// File formats for environment maps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum EnvironmentFormat {
     /// Radiance RGBE (`.hdr`): 8-bit mantissas with a shared exponent (≈ 0.4 % steps).
     RadianceHdr,

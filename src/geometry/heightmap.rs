@@ -37,6 +37,7 @@ pub struct PngHeader {
 
 /// Why a heightmap cannot be used.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Refusal {
     /// The file itself (kind, size, signature, header, decoder): the message.
     File(String),

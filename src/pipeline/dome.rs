@@ -44,6 +44,7 @@ impl Timings {
 
 /// What a written dome contains.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Report {
     /// Where it was written.
     pub path: PathBuf,

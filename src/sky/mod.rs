@@ -71,6 +71,7 @@ pub trait SkyModel: Send + Sync + fmt::Debug {
 
 /// The models domegen offers, the one place where a name maps to a model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+#[non_exhaustive]
 pub enum ModelKind {
     /// Preetham, Shirley & Smits 1999, "A Practical Analytic Model for Daylight"
     /// (the default, the mission's model).

@@ -35,6 +35,7 @@ pub use read_back::verify_animated;
 /// How the morph targets' `COLOR_0` displacements are stored (glTF 2.0 §3.7.2.2 allows
 /// float and normalized signed byte or short).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum MorphEncoding {
     /// 32-bit float VEC3: 12 bytes a vertex, exact.
     Float,

@@ -90,6 +90,7 @@ impl Invalid for TerrainError {
 
 /// Where the heights come from.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum TerrainSource {
     /// A greyscale PNG (8- or 16-bit, optionally with an alpha channel, which is ignored).
     Heightmap(PathBuf),

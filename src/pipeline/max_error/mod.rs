@@ -88,6 +88,7 @@ impl MaxError {
 
 /// How rings and columns are placed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Placement {
     /// The library's uniform `M × round(M/4)` dome.
     Uniform,

@@ -87,6 +87,7 @@ pub struct RunOptions {
 
 /// What happened to one frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum FrameStatus {
     /// Rendered and written by this run.
     Written,

@@ -26,6 +26,7 @@ mod walk;
 
 /// What a preview shows: exactly what the file holds.
 #[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
 pub enum PreviewSource<'a> {
     /// The mesh with its stored linear `COLOR_0`, interpolated across each triangle
     /// as a renderer does (barycentric weights of the ray's hit point).

@@ -10,6 +10,7 @@ use std::str::FromStr;
 
 /// A preset of the accuracy knobs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[non_exhaustive]
 pub enum Quality {
     /// Fast previews of daylight: about 3 % in luminance from `reference` (measured
     /// 2.4–3.2 %); with the sun more than 3° below the horizon it does not converge.
