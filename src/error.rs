@@ -221,6 +221,71 @@ impl TerrainError {
     }
 }
 
+/// A file format the library writes and reads back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Format {
+    /// A dome's glTF binary (`.glb`).
+    Glb,
+    /// An animated sequence's glTF binary (`.glb` with morph targets).
+    AnimatedGlb,
+    /// An 8-bit sRGB PNG image (texture, preview).
+    Png,
+    /// An OpenSceneGraph ASCII scene (`.osgt`).
+    Osgt,
+    /// An equirectangular environment map (`.hdr`, `.exr`).
+    Environment,
+}
+
+/// Why a file could not be encoded, or why the bytes read back do not hold what was
+/// written; the message is the reason alone (the caller adds the file).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FormatError {
+    /// The content cannot be encoded in `format`.
+    #[error("{why}")]
+    Encoding {
+        /// The format being written.
+        format: Format,
+        /// What went wrong.
+        why: String,
+    },
+    /// The bytes do not decode to the content (the first mismatch found).
+    #[error("{why}")]
+    Mismatch {
+        /// The format being read back.
+        format: Format,
+        /// The first difference, or why the bytes do not decode.
+        why: String,
+    },
+}
+
+impl FormatError {
+    /// The encoding failure of `format` with the reason `why`, as a function for `map_err`.
+    pub fn encoding(format: Format) -> impl FnOnce(String) -> Self {
+        move |why| Self::Encoding { format, why }
+    }
+
+    /// The read-back mismatch of `format` with the reason `why`, as a function for `map_err`.
+    pub fn mismatch(format: Format) -> impl FnOnce(String) -> Self {
+        move |why| Self::Mismatch { format, why }
+    }
+
+    /// The format concerned.
+    pub fn format(&self) -> Format {
+        match self {
+            Self::Encoding { format, .. } | Self::Mismatch { format, .. } => *format,
+        }
+    }
+}
+
+/// A format error inside a check that reports text (a nested file's mismatch).
+impl From<FormatError> for String {
+    fn from(e: FormatError) -> Self {
+        e.to_string()
+    }
+}
+
 /// Everything that can go wrong when producing a dome.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]

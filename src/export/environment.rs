@@ -2,6 +2,7 @@
 //! encoding and the read-back check of the one write path. The map itself is baked by
 //! [`crate::bake::environment`].
 
+use crate::error::{Format, FormatError};
 use image::Rgb32FImage;
 
 /// File formats for environment maps.
@@ -64,6 +65,15 @@ pub fn read_back_limits(width: u32, height: u32) -> image::Limits {
 /// format's precision (exact for EXR; RGBE's 8-bit mantissa: 1/128 of the pixel's
 /// largest channel).
 pub fn verify_environment(
+    bytes: &[u8],
+    img: &Rgb32FImage,
+    format: EnvironmentFormat,
+) -> Result<(), FormatError> {
+    verify_environment_text(bytes, img, format).map_err(FormatError::mismatch(Format::Environment))
+}
+
+/// [`verify_environment`] with its failure as text.
+fn verify_environment_text(
     bytes: &[u8],
     img: &Rgb32FImage,
     format: EnvironmentFormat,

@@ -30,6 +30,7 @@
 //! The writer has no dependencies beyond `std` and streams its output; wrap a `File` in a
 //! `BufWriter`.
 
+use crate::error::{Format, FormatError};
 use std::io::{self, Write};
 
 /// Maps a glTF-frame vector (+Y up, north = −Z) to OSG's usual Z-up frame (north = +Y):
@@ -416,7 +417,13 @@ impl Scene {
     }
 
     /// Re-parses `bytes` ([`read_osgt`]) and checks they hold exactly this scene.
-    pub fn verify(&self, bytes: &[u8]) -> Result<(), String> {
+    pub fn verify(&self, bytes: &[u8]) -> Result<(), FormatError> {
+        self.verify_text(bytes)
+            .map_err(FormatError::mismatch(Format::Osgt))
+    }
+
+    /// [`Self::verify`] with its failure as text.
+    fn verify_text(&self, bytes: &[u8]) -> Result<(), String> {
         let read = read_osgt(bytes)?;
         let check = |what: &str, ok: bool| {
             if ok {
@@ -435,7 +442,12 @@ impl Scene {
 /// Parses the arrays of a single-geometry `.osgt` file as [`write_osgt`] writes it
 /// (`DrawElementsUInt` indices, `VertexArray`, `NormalArray`, `ColorArray` with alpha
 /// dropped). A reader for domegen's own files, not a general OSG parser.
-pub fn read_osgt(bytes: &[u8]) -> Result<Scene, String> {
+pub fn read_osgt(bytes: &[u8]) -> Result<Scene, FormatError> {
+    read_osgt_text(bytes).map_err(FormatError::mismatch(Format::Osgt))
+}
+
+/// [`read_osgt`] with its failure as text.
+fn read_osgt_text(bytes: &[u8]) -> Result<Scene, String> {
     let text = std::str::from_utf8(bytes).map_err(|e| format!("not UTF-8 text: {e}"))?;
     if !text.starts_with("#Ascii Scene") {
         return Err("missing the #Ascii Scene header".into());

@@ -355,11 +355,11 @@ impl Transaction {
     /// In a durable transaction the `fsync` runs on a second thread while the bytes are
     /// read back and verified (it must finish, like the verification, before the file
     /// can be committed; what the read-back sees is the same either way).
-    pub fn stage(
+    pub fn stage<E: std::fmt::Display>(
         &mut self,
         target: &Target,
         bytes: &[u8],
-        verify: impl FnOnce(&[u8]) -> Result<(), String>,
+        verify: impl FnOnce(&[u8]) -> Result<(), E>,
     ) -> Result<(), Error> {
         let staged = StagedFile::write(target, bytes, false)?;
         self.check(target, staged, verify)
@@ -368,11 +368,11 @@ impl Transaction {
     /// [`Transaction::stage`] of bytes the caller has no further use for: they are
     /// dropped once written, before the read-back, so that a large file (an animated
     /// dome) is in memory once rather than twice while it is verified.
-    pub fn stage_owned(
+    pub fn stage_owned<E: std::fmt::Display>(
         &mut self,
         target: &Target,
         bytes: Vec<u8>,
-        verify: impl FnOnce(&[u8]) -> Result<(), String>,
+        verify: impl FnOnce(&[u8]) -> Result<(), E>,
     ) -> Result<(), Error> {
         let staged = StagedFile::write(target, &bytes, false)?;
         drop(bytes);
@@ -381,17 +381,17 @@ impl Transaction {
 
     /// Reads `staged` back, verifies it (syncing it meanwhile in a durable
     /// transaction) and keeps it for the commit.
-    fn check(
+    fn check<E: std::fmt::Display>(
         &mut self,
         target: &Target,
         staged: StagedFile,
-        verify: impl FnOnce(&[u8]) -> Result<(), String>,
+        verify: impl FnOnce(&[u8]) -> Result<(), E>,
     ) -> Result<(), Error> {
         let check = || -> Result<(), Error> {
             let read = staged.read_back()?;
             verify(&read).map_err(|why| Error::Verification {
                 path: target.given.clone(),
-                why,
+                why: why.to_string(),
             })
         };
         if self.durable {

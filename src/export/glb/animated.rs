@@ -30,6 +30,7 @@
 mod read_back;
 
 use super::*;
+use crate::error::{Format, FormatError};
 pub use read_back::verify_animated;
 
 /// How the morph targets' `COLOR_0` displacements are stored (glTF 2.0 §3.7.2.2 allows
@@ -191,7 +192,12 @@ fn check_shape(content: &AnimatedContent<'_>) -> Result<(), String> {
 }
 
 /// Encodes the animated dome. One keyframe gives a plain dome: no targets, no animation.
-pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String> {
+pub fn encode_animated(content: &AnimatedContent<'_>) -> Result<Vec<u8>, FormatError> {
+    encode_animated_text(content).map_err(FormatError::encoding(Format::AnimatedGlb))
+}
+
+/// [`encode_animated`] with its failure as text.
+fn encode_animated_text(content: &AnimatedContent<'_>) -> Result<Vec<u8>, String> {
     check_shape(content)?;
     let mut built = build(&content.base)?;
     let k = content.keyframes.len();

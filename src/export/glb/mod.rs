@@ -24,6 +24,7 @@ mod material;
 pub mod sun;
 mod verify;
 
+use crate::error::{Format, FormatError};
 pub use container::{glb_container, glb_container_owned};
 use document::build;
 
@@ -162,8 +163,13 @@ fn f32_bytes(v: &[[f32; 3]]) -> Vec<u8> {
 }
 
 /// Encodes the dome as a `.glb` byte vector.
-pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
-    encode_parts(content)?.to_glb()
+pub fn encode(content: &DomeContent<'_>) -> Result<Vec<u8>, FormatError> {
+    encode_text(content).map_err(FormatError::encoding(Format::Glb))
+}
+
+/// [`encode`] with its failure as text.
+fn encode_text(content: &DomeContent<'_>) -> Result<Vec<u8>, String> {
+    Ok(encode_parts(content)?.to_glb()?)
 }
 
 /// A dome's glTF document and BIN chunk before they are packed ([`encode_parts`]): the
@@ -188,6 +194,15 @@ impl Encoded {
     pub fn set_mesh_extras(
         &mut self,
         extras: &serde_json::Map<String, serde_json::Value>,
+    ) -> Result<(), FormatError> {
+        self.set_mesh_extras_text(extras)
+            .map_err(FormatError::encoding(Format::Glb))
+    }
+
+    /// [`Self::set_mesh_extras`] with its failure as text.
+    fn set_mesh_extras_text(
+        &mut self,
+        extras: &serde_json::Map<String, serde_json::Value>,
     ) -> Result<(), String> {
         let raw = serde_json::value::to_raw_value(extras).map_err(|e| e.to_string())?;
         self.root.meshes[self.dome_mesh].extras = Some(raw);
@@ -195,14 +210,25 @@ impl Encoded {
     }
 
     /// The `.glb` file.
-    pub fn to_glb(&self) -> Result<Vec<u8>, String> {
+    pub fn to_glb(&self) -> Result<Vec<u8>, FormatError> {
+        self.to_glb_text()
+            .map_err(FormatError::encoding(Format::Glb))
+    }
+
+    /// [`Self::to_glb`] with its failure as text.
+    fn to_glb_text(&self) -> Result<Vec<u8>, String> {
         let json_text = json::serialize::to_string(&self.root).map_err(|e| e.to_string())?;
         Ok(glb_container(json_text.as_bytes(), &self.bin))
     }
 }
 
 /// [`encode`] up to the packing of the file.
-pub fn encode_parts(content: &DomeContent<'_>) -> Result<Encoded, String> {
+pub fn encode_parts(content: &DomeContent<'_>) -> Result<Encoded, FormatError> {
+    encode_parts_text(content).map_err(FormatError::encoding(Format::Glb))
+}
+
+/// [`encode_parts`] with its failure as text.
+fn encode_parts_text(content: &DomeContent<'_>) -> Result<Encoded, String> {
     let built = build(content)?;
     let mut bin = built.bin.data.clone();
     bin.resize(bin.len().next_multiple_of(4), 0);

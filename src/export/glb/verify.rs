@@ -2,11 +2,17 @@
 //! bytes must be exactly what was meant (docs/CONVENTIONS.md §5).
 
 use super::*;
+use crate::error::{Format, FormatError};
 
 /// Reads `bytes` back with the `gltf` crate and checks that they hold exactly
 /// `content`: structure, counts, positions, index range and winding, stored colours
 /// (exact), texture coordinates, the decoded texture, and the provenance extras.
-pub fn verify(bytes: &[u8], content: &DomeContent<'_>) -> Result<(), String> {
+pub fn verify(bytes: &[u8], content: &DomeContent<'_>) -> Result<(), FormatError> {
+    verify_text(bytes, content).map_err(FormatError::mismatch(Format::Glb))
+}
+
+/// [`verify`] with its failure as text.
+fn verify_text(bytes: &[u8], content: &DomeContent<'_>) -> Result<(), String> {
     // The document (validated) and its buffers as `gltf::import_slice` reads them (the
     // BIN chunk borrowed, not copied); the texture is decoded below by `png::verify`, which compares it row by row.
     let glb = gltf::binary::Glb::from_slice(bytes).map_err(|e| format!("gltf import: {e}"))?;
@@ -384,7 +390,12 @@ fn verify_coloured_mesh(
 
 /// Checks every triangle is non-degenerate and counter-clockwise seen from the
 /// origin: `((b − a) × (c − a)) · (a + b + c) < 0`.
-pub fn check_winding(positions: &[[f32; 3]], indices: &[u32]) -> Result<(), String> {
+pub fn check_winding(positions: &[[f32; 3]], indices: &[u32]) -> Result<(), FormatError> {
+    check_winding_text(positions, indices).map_err(FormatError::mismatch(Format::Glb))
+}
+
+/// [`check_winding`] with its failure as text.
+fn check_winding_text(positions: &[[f32; 3]], indices: &[u32]) -> Result<(), String> {
     let p = |i: u32| glam::DVec3::from_array(positions[i as usize].map(f64::from));
     for (t, tri) in indices.chunks_exact(3).enumerate() {
         let (a, b, c) = (p(tri[0]), p(tri[1]), p(tri[2]));

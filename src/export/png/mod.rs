@@ -1,6 +1,7 @@
 //! 8-bit sRGB PNG images (textures inside `.glb` files, previews): encoding, and the
 //! read-back check of the one write path ([`super::stage`]).
 
+use crate::error::{Format, FormatError};
 use flate2::{Compress, Compression, FlushCompress, Status};
 use image::RgbImage;
 
@@ -184,7 +185,12 @@ fn chunk(kind: &[u8; 4], data: &[u8]) -> Vec<u8> {
 /// 8-bit RGB, non-interlaced PNG of its size whose every row decodes to its row, with
 /// valid chunk CRCs and nothing but ancillary chunks after the image data. Rows are
 /// compared as they are decoded, so the check needs no second image in memory.
-pub fn verify(bytes: &[u8], image: &RgbImage) -> Result<(), String> {
+pub fn verify(bytes: &[u8], image: &RgbImage) -> Result<(), FormatError> {
+    verify_text(bytes, image).map_err(FormatError::mismatch(Format::Png))
+}
+
+/// [`verify`] with its failure as text.
+fn verify_text(bytes: &[u8], image: &RgbImage) -> Result<(), String> {
     let decode = |e: png::DecodingError| format!("the PNG does not decode: {e}");
     let mut reader = png::Decoder::new(std::io::Cursor::new(bytes))
         .read_info()

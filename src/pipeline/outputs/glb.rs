@@ -1,7 +1,7 @@
 //! The dome's `.glb`: the assembled dome's content, encoded and read back through
 //! [`crate::export::glb::verify`].
 
-use super::{Output, Staged};
+use super::{encode_error, Output, Staged};
 use crate::error::Error;
 use crate::export::glb;
 use crate::export::stage::{Target, Transaction};
@@ -40,7 +40,7 @@ impl Output for GlbOutput {
     ) -> Result<Staged, Error> {
         let t = Instant::now();
         let content = dome.content();
-        let bytes = glb::encode(&content).map_err(Error::Encode)?;
+        let bytes = glb::encode(&content).map_err(encode_error)?;
         let encode = t.elapsed();
         let t = Instant::now();
         tx.stage(target, &bytes, |read| glb::verify(read, &content))?;

@@ -366,7 +366,7 @@ pub fn write_animation(
             colours: &colours,
         }),
     };
-    let bytes = animated::encode_animated(&content).map_err(Error::Encode)?;
+    let bytes = animated::encode_animated(&content).map_err(|e| Error::Encode(e.to_string()))?;
     let file_bytes = bytes.len();
     // The encoded file is dropped once written: the read-back is all that is verified.
     let mut tx = Transaction::new();

@@ -583,16 +583,17 @@ fn encode_frame(
     let mut dome = assemble(sky, mesh, settings, &parts, std::mem::take(extras))?;
     // The BIN chunk does not depend on the extras: build it once, hash it, record the
     // hash in the extras, then pack the file.
-    let mut encoded = glb::encode_parts(&dome.content()).map_err(Error::Encode)?;
+    let mut encoded =
+        glb::encode_parts(&dome.content()).map_err(|e| Error::Encode(e.to_string()))?;
     dome.extras
         .insert(BIN_HASH_KEY.into(), sha256_hex(encoded.bin()).into());
     encoded
         .set_mesh_extras(&dome.extras)
-        .map_err(Error::Encode)?;
-    let bytes = encoded.to_glb().map_err(Error::Encode)?;
+        .map_err(|e| Error::Encode(e.to_string()))?;
+    let bytes = encoded.to_glb().map_err(|e| Error::Encode(e.to_string()))?;
     glb::verify(&bytes, &dome.content()).map_err(|why| Error::Verification {
         path: target.given.clone(),
-        why,
+        why: why.to_string(),
     })?;
     *extras = std::mem::take(&mut dome.extras);
     Ok(bytes)

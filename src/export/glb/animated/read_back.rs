@@ -3,13 +3,19 @@
 //! which the `gltf` crate does not know, from the JSON chunk.
 
 use super::*;
+use crate::error::{Format, FormatError};
 
 /// Reads an animated dome back and checks that it holds exactly `content`: the base
 /// dome as [`verify`] does, each target's stored `COLOR_0` displacement (exact, in its
 /// encoding), the mesh's default weights, and the animation: its name, LINEAR
 /// samplers, the shared strictly increasing input times, the weights (keyframes ×
 /// targets values, one-hot) and the sun's rotations.
-pub fn verify_animated(bytes: &[u8], content: &AnimatedContent<'_>) -> Result<(), String> {
+pub fn verify_animated(bytes: &[u8], content: &AnimatedContent<'_>) -> Result<(), FormatError> {
+    verify_animated_text(bytes, content).map_err(FormatError::mismatch(Format::AnimatedGlb))
+}
+
+/// [`verify_animated`] with its failure as text.
+fn verify_animated_text(bytes: &[u8], content: &AnimatedContent<'_>) -> Result<(), String> {
     check_shape(content)?;
     let glb = gltf::binary::Glb::from_slice(bytes).map_err(|e| format!("gltf import: {e}"))?;
     let value: serde_json::Value = serde_json::from_slice(&glb.json).map_err(|e| e.to_string())?;
