@@ -5,7 +5,8 @@ use std::borrow::Cow;
 use std::fmt;
 use std::path::PathBuf;
 
-/// An input quantity of the library that can be out of range.
+/// An input of the library: a quantity that can be out of range, or an option a message
+/// names. Messages name a parameter inside their text by [`Parameter::mention`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[non_exhaustive]
 pub enum Parameter {
@@ -19,7 +20,7 @@ pub enum Parameter {
     Segments,
     /// Bands of the dome from the zenith to the horizon.
     Rings,
-    /// The `--max-error` bound, CIEDE2000.
+    /// The bound on a searched tessellation's colour error, CIEDE2000.
     MaxError,
     /// Dome radius in metres.
     Radius,
@@ -95,6 +96,22 @@ pub enum Parameter {
     Ozone,
     /// Scattering orders of the physical sky model (1 = single scattering).
     ScatteringOrders,
+    /// Whether the sky is baked into a texture rather than vertex colours.
+    Texture,
+    /// The folder a sequence is written to.
+    OutDir,
+    /// Whether a run may replace the sequence a folder holds.
+    Overwrite,
+    /// Whether frames with the sun beyond a model's range are written as night skies.
+    Night,
+}
+
+impl Parameter {
+    /// The parameter as a message names it inside a sentence: its name in quotes
+    /// (`‘segments’`). The command shows the flag that sets it in its place.
+    pub fn mention(self) -> String {
+        format!("‘{self}’")
+    }
 }
 
 impl fmt::Display for Parameter {
@@ -143,6 +160,10 @@ impl fmt::Display for Parameter {
             Parameter::Altitude => "altitude (m)",
             Parameter::Ozone => "ozone (DU)",
             Parameter::ScatteringOrders => "scattering orders",
+            Parameter::Texture => "texture",
+            Parameter::OutDir => "output folder",
+            Parameter::Overwrite => "overwrite",
+            Parameter::Night => "night frames",
         })
     }
 }

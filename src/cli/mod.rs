@@ -131,20 +131,47 @@ fn flag(p: Parameter) -> &'static str {
         Parameter::Eye => "--eye",
         Parameter::TerrainVertexCount => "--terrain-samples/--decimate (vertex count)",
         Parameter::View => "--view-heading",
+        Parameter::Texture => "--texture",
+        Parameter::OutDir => "--out-dir",
+        Parameter::Overwrite => "--overwrite",
+        Parameter::Night => "--night",
     }
+}
+
+/// The parameters library messages name inside their text ([`Parameter::mention`]).
+const MENTIONED: [Parameter; 9] = [
+    Parameter::Segments,
+    Parameter::Rings,
+    Parameter::MaxError,
+    Parameter::Texture,
+    Parameter::Decimate,
+    Parameter::OutDir,
+    Parameter::Overwrite,
+    Parameter::Night,
+    Parameter::Step,
+];
+
+/// A library message for the command line: each parameter it names
+/// ([`Parameter::mention`]) replaced by its flag.
+fn flagged(text: &str) -> String {
+    let mut out = text.to_string();
+    for p in MENTIONED {
+        out = out.replace(&p.mention(), flag(p));
+    }
+    out
 }
 
 /// A parameter error phrased for the command line. The value is shown as the library
 /// formatted it: short, with the digits that keep it outside the range
 /// ([`domegen::error::shown_outside`]); rounding it again here could put it back inside.
 pub fn usage(e: &ParameterError) -> String {
-    format!(
+    flagged(&format!(
         "{} {} is outside the allowed range {}: {}",
         flag(e.parameter),
         e.value,
         e.allowed,
         e.why
-    )
+    ))
 }
 
 /// Whether the user typed `id` (rather than clap filling in its default).
@@ -210,7 +237,7 @@ fn output_usage(e: &Error, outputs: &[(&str, &std::path::Path)]) -> String {
                 } else {
                     ": "
                 };
-                format!("{flag} {}{sep}{why}", path.display())
+                flagged(&format!("{flag} {}{sep}{why}", path.display()))
             }
             None => describe(e),
         },
@@ -223,7 +250,7 @@ pub fn describe(e: &Error) -> String {
     match e {
         Error::Parameter(p) => usage(p),
         Error::Terrain(t) => terrain_usage(t),
-        other => other.to_string(),
+        other => flagged(&other.to_string()),
     }
 }
 
@@ -576,7 +603,7 @@ pub(crate) fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
         Err(Exit::Usage(msg)) => {
-            eprintln!("error: {msg}");
+            eprintln!("error: {}", flagged(&msg));
             return ExitCode::from(2);
         }
     };

@@ -163,7 +163,8 @@ pub fn check_managed_path(folder: &super::lock::Folder, name: &str) -> Result<Ta
         Some((kind, false)) => Err(bad(
             &given,
             format!(
-                "is {kind}; in a folder it manages domegen writes only regular files and never through a link: remove it, or choose another --out-dir"
+                "is {kind}; in a folder it manages domegen writes only regular files and never through a link: remove it, or choose another {}",
+                crate::error::Parameter::OutDir.mention()
             ),
         )),
         _ => Ok(Target { given, resolved }),

@@ -99,7 +99,11 @@ impl DomeSpec {
                 Parameter::VertexCount,
                 spec.vertex_count(),
                 "at most 16777216 vertices (segments × rings)",
-                "reduce --segments or --rings",
+                format!(
+                    "reduce {} or {}",
+                    Parameter::Segments.mention(),
+                    Parameter::Rings.mention()
+                ),
             ));
         }
         Ok(spec)

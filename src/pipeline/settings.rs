@@ -88,7 +88,10 @@ impl DomeSettings {
             return Err(ParameterError::new(
                 Parameter::Tonemap,
                 "none",
-                "seed, reinhard or aces without a texture; none only with --texture",
+                format!(
+                    "seed, reinhard or aces without a texture; none only with {}",
+                    Parameter::Texture.mention()
+                ),
                 "linear HDR values exceed 1, and glTF keeps COLOR_0 in [0, 1]: HDR goes into an emissive texture",
             ));
         }

@@ -28,7 +28,10 @@ pub fn load_heightmap(path: &Path) -> Result<HeightField, TerrainError> {
                 Parameter::HeightmapSize,
                 format!("{size} ({})", path.display()),
                 "at most 67108864 pixels (8192 × 8192), each side at most 65536",
-                "every pixel becomes a height sample in memory, and the mesh keeps at most 16777216 vertices after --decimate",
+                format!(
+                    "every pixel becomes a height sample in memory, and the mesh keeps at most 16777216 vertices after {}",
+                    Parameter::Decimate.mention()
+                ),
             ))
         }
     };

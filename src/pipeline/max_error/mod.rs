@@ -456,8 +456,15 @@ pub(crate) fn refuse_texture(
         return Err(ParameterError::new(
             Parameter::MaxError,
             crate::error::shown(bound.get()),
-            "--max-error without --texture",
-            "a texture is evaluated per texel; --max-error chooses where vertex colours are",
+            format!(
+                "{} without {}",
+                Parameter::MaxError.mention(),
+                Parameter::Texture.mention()
+            ),
+            format!(
+                "a texture is evaluated per texel; {} chooses where vertex colours are",
+                Parameter::MaxError.mention()
+            ),
         )
         .into());
     }

@@ -26,7 +26,10 @@ impl Output for OsgtOutput {
         if settings.texture.is_some() {
             return Err(Error::OutputPath {
                 path: self.path.clone(),
-                why: "an .osgt scene carries vertex colours; leave out --texture".into(),
+                why: format!(
+                    "an .osgt scene carries vertex colours; leave out {}",
+                    crate::error::Parameter::Texture.mention()
+                ),
             });
         }
         Ok(())

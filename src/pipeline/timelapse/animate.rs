@@ -119,8 +119,9 @@ pub fn keyframe_frames(
             "0 keyframes",
             "at least one frame with the sun within the model's range",
             format!(
-                "the sun is beyond the {} model's range (zenith above {max:.0}°) in every frame: there is no sky to animate; --night fills such frames with night-sky domes",
-                kind.name()
+                "the sun is beyond the {} model's range (zenith above {max:.0}°) in every frame: there is no sky to animate; {} fills such frames with night-sky domes",
+                kind.name(),
+                Parameter::Night.mention()
             ),
         )
         .into());
@@ -132,7 +133,8 @@ pub fn keyframe_frames(
             Parameter::Step,
             format!("giving {} keyframes", frames.len()),
             format!(
-                "at most {MAX_KEYFRAMES} keyframes in one animated file: --step {fitting_step_s} s (or longer) fits this span"
+                "at most {MAX_KEYFRAMES} keyframes in one animated file: {} {fitting_step_s} s (or longer) fits this span",
+                Parameter::Step.mention()
             ),
             "three.js keeps one array-texture layer and one shader uniform per morph target, and WebGL 2 guarantees only 256 of each",
         )
@@ -201,7 +203,7 @@ pub fn write_animation(
     if settings.texture.is_some() {
         return Err(ParameterError::new(
             Parameter::Animate,
-            "with --texture",
+            format!("with {}", Parameter::Texture.mention()),
             "vertex-colour domes",
             "glTF cannot morph an image; a textured time-lapse is the frame folder",
         )

@@ -58,7 +58,10 @@ pub(super) fn read_in_folder(
 ) -> Result<Option<Vec<u8>>, Error> {
     safe_fs::read_bounded(&folder.at(name), max).map_err(|why| Error::OutputPath {
         path: folder.shown_at(name),
-        why: format!("{why}; domegen leaves it untouched: remove it, or choose another --out-dir"),
+        why: format!(
+            "{why}; domegen leaves it untouched: remove it, or choose another {}",
+            crate::error::Parameter::OutDir.mention()
+        ),
     })
 }
 
@@ -184,13 +187,13 @@ pub(super) fn check_folder(
     new_max_frame: u64,
 ) -> Result<FolderState, Error> {
     let dir = folder.shown();
-    let refuse = |why: String| {
-        Error::OutputPath {
+    let refuse = |why: String| Error::OutputPath {
         path: dir.to_path_buf(),
         why: format!(
-            "{why}; give --overwrite to replace that sequence (its frames are removed), or another --out-dir"
+            "{why}; give {} to replace that sequence (its frames are removed), or another {}",
+            crate::error::Parameter::Overwrite.mention(),
+            crate::error::Parameter::OutDir.mention()
         ),
-    }
     };
     let mut state = FolderState::default();
     let max = max_manifest_bytes(sequence.frames().len().max(FRAMES_MAX));

@@ -386,7 +386,11 @@ fn run_with(
             if !listed.is_some_and(|(_, h)| is_recorded_frame(&bytes, h)) {
                 return Err(Error::OutputPath {
                     path: folder.shown_at(name),
-                    why: "is not a frame of the sequence this folder holds (its manifest does not list it, or its content differs), so --overwrite does not replace it: move it away, or choose another --out-dir".into(),
+                    why: format!(
+                        "is not a frame of the sequence this folder holds (its manifest does not list it, or its content differs), so {} does not replace it: move it away, or choose another {}",
+                        crate::error::Parameter::Overwrite.mention(),
+                        crate::error::Parameter::OutDir.mention()
+                    ),
                 });
             }
         }
