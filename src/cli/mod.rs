@@ -396,23 +396,60 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
             "--preview-size has no effect without --preview: give --preview FILE.png".into(),
         );
     }
-    // Path kinds, duplicates and inputs first (their messages say more), then
-    // extensions.
-    {
-        let mut outputs: Vec<(&str, &std::path::Path)> = vec![("the output", &raw.output)];
-        outputs.extend(raw.preview.as_deref().map(|p| ("--preview", p)));
-        outputs.extend(raw.env.as_deref().map(|p| ("--env", p)));
-        outputs.extend(raw.osgt.as_deref().map(|p| ("--osgt", p)));
-        let inputs: Vec<(&str, &std::path::Path)> = raw
-            .heightmap
-            .as_deref()
-            .map(|p| ("--heightmap", p))
-            .into_iter()
-            .collect();
-        let paths: Vec<&std::path::Path> = outputs.iter().map(|o| o.1).collect();
-        domegen::export::stage::plan_with_inputs(&paths, &inputs)
-            .map_err(|e| output_usage(&e, &outputs))?;
-    }
+    check_output_paths(&raw)?;
+    refuse_idle_terrain_flags(&raw, m)?;
+    let (theta, phi) = parse_sun(&raw.sun)?;
+    let (model, settings) = dome_settings(&raw.dome, 0.0)?;
+    let sun = sky::sun_from_degrees(theta, phi);
+    model.kind.domain().check_sun(sun).map_err(|e| usage(&e))?;
+    let terrain = terrain_request(&raw, &settings, phi)?;
+    let preview = preview_output(&raw)?;
+    let environment = environment_output(&raw)?;
+    let est = single::estimate(
+        &settings,
+        &model,
+        environment.as_ref(),
+        preview.as_ref(),
+        terrain.as_ref(),
+    );
+    // Every value is checked before the memory estimate, so a refusal names the value.
+    let max_error = raw
+        .dome
+        .max_error
+        .map(domegen::pipeline::max_error::MaxError::new)
+        .transpose()
+        .map_err(|e| usage(&e))?;
+    check_memory(&est, memory_limit(&raw.dome.max_memory)?)?;
+    let t = std::time::Instant::now();
+    let sky = model.build()?.sky(sun).map_err(|e| usage(&e))?;
+    let sky_time = t.elapsed();
+    let run = single_run(raw, preview, environment, terrain);
+    Ok(Job::Single(Box::new(Args {
+        sky,
+        settings,
+        max_error,
+        run,
+        started,
+        sky_time,
+    })))
+}
+
+/// The output paths of one dome: their kinds, duplicates and inputs first (their
+/// messages say more), then their extensions.
+fn check_output_paths(raw: &RawArgs) -> Result<(), String> {
+    let mut outputs: Vec<(&str, &std::path::Path)> = vec![("the output", &raw.output)];
+    outputs.extend(raw.preview.as_deref().map(|p| ("--preview", p)));
+    outputs.extend(raw.env.as_deref().map(|p| ("--env", p)));
+    outputs.extend(raw.osgt.as_deref().map(|p| ("--osgt", p)));
+    let inputs: Vec<(&str, &std::path::Path)> = raw
+        .heightmap
+        .as_deref()
+        .map(|p| ("--heightmap", p))
+        .into_iter()
+        .collect();
+    let paths: Vec<&std::path::Path> = outputs.iter().map(|o| o.1).collect();
+    domegen::export::stage::plan_with_inputs(&paths, &inputs)
+        .map_err(|e| output_usage(&e, &outputs))?;
     check_extension("the output", &raw.output, &["glb"])?;
     if let Some(p) = &raw.preview {
         check_extension("--preview", p, &["png"])?;
@@ -420,6 +457,12 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
     if let Some(p) = &raw.osgt {
         check_extension("--osgt", p, &["osgt"])?;
     }
+    Ok(())
+}
+
+/// Refuses the terrain flags that have no effect: the procedural terrain's with a
+/// heightmap, and any terrain flag without a terrain.
+fn refuse_idle_terrain_flags(raw: &RawArgs, m: &clap::ArgMatches) -> Result<(), String> {
     if raw.heightmap.is_some() && !raw.terrain {
         for (id, name) in [
             ("terrain_seed", "--terrain-seed"),
@@ -439,12 +482,12 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
             id.replace('_', "-")
         ));
     }
-    let (theta, phi) = parse_sun(&raw.sun)?;
-    let (model, settings) = dome_settings(&raw.dome, 0.0)?;
-    let sun = sky::sun_from_degrees(theta, phi);
-    model.kind.domain().check_sun(sun).map_err(|e| usage(&e))?;
-    let terrain = terrain_request(&raw, &settings, phi)?;
-    let preview = raw.preview.map(|path| PreviewOutput {
+    Ok(())
+}
+
+/// The `--preview` output, its size checked.
+fn preview_output(raw: &RawArgs) -> Result<Option<PreviewOutput>, String> {
+    let preview = raw.preview.clone().map(|path| PreviewOutput {
         path,
         side: raw.preview_size,
     });
@@ -462,36 +505,29 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
             return Err("--preview must not be the same file as the .glb output".into());
         }
     }
-    let environment = match raw.env {
-        Some(path) => {
-            let format = EnvironmentFormat::from_path(&path)
-                .ok_or_else(|| format!("--env '{}' must end in .hdr or .exr", path.display()))?;
-            let spec =
-                EnvironmentSpec::new(raw.env_width, raw.dome.ground_albedo, raw.dome.exposure)
-                    .map_err(|e| usage(&e))?;
-            Some(EnvironmentOutput { path, format, spec })
-        }
-        None => None,
+    Ok(preview)
+}
+
+/// The `--env` output: its format from the extension, its spec checked.
+fn environment_output(raw: &RawArgs) -> Result<Option<EnvironmentOutput>, String> {
+    let Some(path) = raw.env.clone() else {
+        return Ok(None);
     };
-    let est = single::estimate(
-        &settings,
-        &model,
-        environment.as_ref(),
-        preview.as_ref(),
-        terrain.as_ref(),
-    );
-    // Every value is checked before the memory estimate, so a refusal names the value.
-    let max_error = raw
-        .dome
-        .max_error
-        .map(domegen::pipeline::max_error::MaxError::new)
-        .transpose()
+    let format = EnvironmentFormat::from_path(&path)
+        .ok_or_else(|| format!("--env '{}' must end in .hdr or .exr", path.display()))?;
+    let spec = EnvironmentSpec::new(raw.env_width, raw.dome.ground_albedo, raw.dome.exposure)
         .map_err(|e| usage(&e))?;
-    check_memory(&est, memory_limit(&raw.dome.max_memory)?)?;
-    let t = std::time::Instant::now();
-    let sky = model.build()?.sky(sun).map_err(|e| usage(&e))?;
-    let sky_time = t.elapsed();
-    // The run: the .glb, then each extra file asked for, in the order they are staged.
+    Ok(Some(EnvironmentOutput { path, format, spec }))
+}
+
+/// The run of one dome: the .glb, then each extra file asked for, in the order they
+/// are staged, and the parts the dome holds.
+fn single_run(
+    raw: RawArgs,
+    preview: Option<PreviewOutput>,
+    environment: Option<EnvironmentOutput>,
+    terrain: Option<TerrainRequest>,
+) -> Run {
     let mut outputs: Vec<Box<dyn Output>> = vec![Box::new(GlbOutput::new(raw.output))];
     outputs.extend(preview.map(|p| Box::new(p) as Box<dyn Output>));
     outputs.extend(environment.map(|e| Box::new(e) as Box<dyn Output>));
@@ -499,22 +535,14 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
         raw.osgt
             .map(|path| Box::new(OsgtOutput { path }) as Box<dyn Output>),
     );
-    let run = Run {
+    Run {
         outputs,
         parts: Parts {
             terrain,
             sun_light: raw.dome.sun_light,
             sun_disc: raw.dome.sun_disc,
         },
-    };
-    Ok(Job::Single(Box::new(Args {
-        sky,
-        settings,
-        max_error,
-        run,
-        started,
-        sky_time,
-    })))
+    }
 }
 
 /// Parses and validates the process's arguments (and `DOMEGEN_SIMD`).
