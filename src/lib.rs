@@ -8,7 +8,7 @@
 //! One dome is a [`Model`] (a [`ModelKind`] under [`Conditions`]), the sky of one sun
 //! ([`sun_from_degrees`]), the [`DomeSettings`] of the file and a [`Run`] (the `.glb`,
 //! then any extra output: [`PreviewOutput`], [`EnvironmentOutput`], [`OsgtOutput`], and
-//! the [`Parts`] the dome holds), written by [`write`], which returns a [`Report`]:
+//! the [`Parts`] the dome holds), written by [`write()`], which returns a [`Report`]:
 //!
 //! ```no_run
 //! use domegen::{sun_from_degrees, Conditions, DomeSettings, Model, ModelKind, Run};

@@ -71,7 +71,7 @@ use crate::sky::preetham::{TURBIDITY_MAX, TURBIDITY_MIN, TURBIDITY_RANGE};
 use crate::sky::SkyModel;
 use glam::DVec3;
 
-pub mod lighting;
+pub(crate) mod lighting;
 
 pub use crate::geometry::terrain::{default_eye, eye_above_terrain};
 pub use lighting::{bake_terrain_colours, Albedo, AlbedoRamp};

@@ -8,9 +8,10 @@
 pub mod environment;
 pub mod grid;
 mod srgb8;
-pub mod sun_disc;
+pub(crate) mod sun_disc;
 
 pub use srgb8::Srgb8Encoder;
+pub use sun_disc::DiscOverlay;
 
 pub use grid::display_linear_rgb;
 
@@ -22,7 +23,6 @@ use crate::sky::SkyModel;
 use image::RgbImage;
 use rayon::prelude::*;
 use std::f64::consts::{FRAC_PI_2, TAU};
-use sun_disc::DiscOverlay;
 
 /// How `COLOR_0` is stored in the file. Values are linear in every case.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -164,7 +164,7 @@ pub fn texel_angles(spec: TextureSpec, column: u32, row: u32) -> SkyAngles {
 
 /// Bakes the sky into an sRGB-encoded 8-bit texture, each texel evaluated at its own
 /// centre direction (not interpolated from vertices), with the solar disc drawn per
-/// texel when one is given ([`sun_disc::DiscOverlay`]).
+/// texel when one is given ([`DiscOverlay`]).
 pub fn bake_texture(
     sky: &dyn SkyModel,
     spec: TextureSpec,

@@ -7,7 +7,7 @@
 
 pub mod cie1931;
 pub mod delta_e;
-pub mod display_f32;
+pub(crate) mod display_f32;
 
 pub use display_f32::DisplayF32;
 

@@ -1,5 +1,5 @@
 //! File formats and the one verified write path: encode → temporary file in the
-//! target folder → read back and verify → commit ([`stage`]). One file per format:
+//! target folder → read back and verify → commit (`stage`). One file per format:
 //! [`glb`] (glTF binary), [`osgt`] (OpenSceneGraph ASCII), [`environment`]
 //! (equirectangular `.hdr`/`.exr`), [`png`] (8-bit sRGB images).
 

@@ -3,5 +3,5 @@
 
 pub mod adaptive;
 pub mod dome;
-pub mod heightmap;
+pub(crate) mod heightmap;
 pub mod terrain;

@@ -108,7 +108,7 @@ pub fn hdr_extras(baked: &Baked) -> Option<serde_json::Value> {
 
 /// Bakes what `settings` asks for on an existing mesh (built once, reused per frame),
 /// with the solar disc drawn into a texture when one is given (vertex colours never
-/// carry it: they get a [`super::sun::BakedDisc`] node instead).
+/// carry it: they get a `sun::BakedDisc` node instead).
 pub fn bake(
     sky: &dyn SkyModel,
     mesh: &DomeMesh,

@@ -29,7 +29,7 @@
 pub mod data;
 pub mod disc;
 pub mod light;
-pub mod sky_sun;
+pub(crate) mod sky_sun;
 pub mod spectrum;
 pub mod transmittance;
 

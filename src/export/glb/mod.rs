@@ -21,7 +21,7 @@ pub mod animated;
 mod container;
 mod document;
 mod material;
-pub mod sun;
+pub(crate) mod sun;
 mod verify;
 
 use crate::error::{Format, FormatError};

@@ -1,5 +1,5 @@
 //! 8-bit sRGB PNG images (textures inside `.glb` files, previews): encoding, and the
-//! read-back check of the one write path ([`super::stage`]).
+//! read-back check of the one write path (`export::stage`).
 
 use crate::error::{Format, FormatError};
 use flate2::{Compress, Compression, FlushCompress, Status};

@@ -12,7 +12,7 @@ use std::path::Path;
 /// Errors name the path and the reason: a missing or unreadable file, a file that is not
 /// a decodable image, a colour (non-greyscale) image, or fewer than 2 × 2 pixels; a
 /// file that is not regular, larger than 256 MiB or declares more than 2²⁶ pixels is
-/// refused before it is decoded ([`crate::geometry::heightmap`]).
+/// refused before it is decoded (`geometry::heightmap`).
 pub fn load_heightmap(path: &Path) -> Result<HeightField, TerrainError> {
     let fail = |why: String| TerrainError::Heightmap {
         path: path.to_path_buf(),

@@ -9,7 +9,7 @@
 //!
 //! **Probe directions** ([`Probes`]): the cell centres of a grid in (θ, φ), 0.5° × 0.5°
 //! from the zenith to 75° and 0.1° × 0.5° over the 15° above the horizon
-//! ([`probes::HORIZON_BAND_DEG`]; 150 + 150 rows × 720 columns, the mean weighted by
+//! ([`HORIZON_BAND_DEG`]; 150 + 150 rows × 720 columns, the mean weighted by
 //! solid angle), plus the horizon itself every 0.1°, plus a 3° cap around the sun at
 //! 0.1° (γ → 0 is where Preetham's and Hosek–Wilkie's circumsolar terms are steepest);
 //! with several skies each is judged on the grid, the horizon and its own sun's cap
@@ -51,9 +51,9 @@ use crate::geometry::dome::{DomeMesh, DomeSpec};
 use crate::sky::SkyModel;
 use std::f64::consts::FRAC_PI_2;
 
-pub mod probes;
+pub(crate) mod probes;
 
-pub use probes::{achieved_on, achieved_on_probes, Achieved, Probes};
+pub use probes::{achieved_on, achieved_on_probes, Achieved, Probes, HORIZON_BAND_DEG};
 use probes::{achieved_within, judge, reference_lab};
 
 /// Smallest and largest bounds accepted (ΔE00).
@@ -473,7 +473,7 @@ pub(crate) fn refuse_texture(
 
 /// Writes the cheapest vertex-coloured dome meeting `bound` for `sky`, and the extra
 /// outputs asked for (preview, environment map, `.osgt`, terrain, sun light and disc),
-/// through the one write path ([`super::dome::write_planned`]: plan, stage, read back,
+/// through the one write path (`dome::write_planned`: plan, stage, read back,
 /// verify, commit together), with the achieved errors and the ring placement in the
 /// extras; `settings.dome`'s segments and rings are replaced by the search's. Every
 /// output path is checked before the search. Returns the tessellation and the report.

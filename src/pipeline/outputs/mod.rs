@@ -107,7 +107,7 @@ impl Run {
     }
 
     /// The files the run reads, with what reads them: no output may replace one
-    /// ([`stage::check_inputs`]).
+    /// (`stage::check_inputs`).
     pub fn inputs(&self) -> Vec<(&'static str, &Path)> {
         match self.parts.terrain.as_ref().map(|t| t.spec.source()) {
             Some(crate::geometry::terrain::TerrainSource::Heightmap(p)) => {

@@ -4,7 +4,7 @@
 //! - **Keyframes** are the sequence's frames the model can make (the sun within its
 //!   domain), or every frame with `night` (frames beyond it become natural night-sky
 //!   domes, as in the frame folder). Their colours are baked exactly as the frame files'
-//!   (the same [`assemble`]), so base + displacement reproduces each frame's
+//!   (the same `assemble`), so base + displacement reproduces each frame's
 //!   `COLOR_0`.
 //! - **Time axis**: keyframe k plays at t_k = rate × (UTC_k − UTC_0) / 3600 s, where
 //!   rate is `rate_s_per_hour` (seconds of animation per hour of sky time) and UTC_0 the

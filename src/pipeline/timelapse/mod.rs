@@ -16,12 +16,12 @@
 //! - **Never lose work**: each frame is written to a temporary file in the folder, read
 //!   back and verified, then renamed; an interrupted run leaves only complete frames
 //!   (stray `.domegen-*.part` files of a killed run are swept by the next run, see
-//!   [`crate::export::lock`]). `resume` keeps frames already present whose metadata
+//!   `export::lock`). `resume` keeps frames already present whose metadata
 //!   match this run exactly and whose content hashes verify: the SHA-256 of the BIN
 //!   chunk each frame records in its extras (`bin_sha256`), and the SHA-256 of the whole
 //!   file the manifest records per frame (`sha256`), when an earlier manifest has it.
 //! - **One sequence per folder**: a run holds the folder through a directory handle and
-//!   its lock files ([`crate::export::lock`]); a second run of the same shard, a
+//!   its lock files (`export::lock`); a second run of the same shard, a
 //!   different sequence or a single dome is refused naming the holder's PID. A folder
 //!   holding a different sequence is refused unless `overwrite`: then the new frames are
 //!   staged and committed together with the manifest, so a failed run leaves the old

@@ -26,12 +26,12 @@
 
 pub mod atmosphere;
 pub mod multiple;
-pub mod quality;
+pub(crate) mod quality;
 pub mod skyview;
 pub mod spectrum;
 pub mod transmittance;
 
-pub use quality::{Knobs, Quality};
+pub use quality::{Knobs, Quality, TableBound, TableSize, KNOB_KEYS, TABLE_BOUNDS};
 
 use crate::error::{Parameter, ParameterError};
 use crate::frame::{angles_of, sin_cos_zenith, wrap_azimuth, SkyAngles};
