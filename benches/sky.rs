@@ -80,8 +80,8 @@ fn bench_eval(c: &mut Criterion) {
     g.bench_function("f32_kernel", |bench| {
         bench.iter(|| eval_f32(black_box(&kernel), &zeniths, &table, &mut b))
     });
-    // Every instruction-set path this CPU has (domegen::simd), same grid.
-    for &path in domegen::__internal::SimdPath::ALL {
+    // Every instruction-set path this CPU has (domegen::SimdPath), same grid.
+    for &path in domegen::SimdPath::ALL {
         if !path.is_available() {
             eprintln!("SKIPPED f32 kernel path {}", path.name());
             continue;

@@ -25,7 +25,7 @@ fn machine() -> String {
     format!(
         "{}, simd path {}",
         support::cpu_cores(),
-        domegen::__internal::simd_path()
+        domegen::simd_path()
     )
 }
 

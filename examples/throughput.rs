@@ -6,11 +6,11 @@
 //! `out/throughput.md`. Single-threaded; medians over repeated runs; the checksum (mean
 //! RGB) of each path is compared with numpy's to prove they computed the same thing.
 
-use domegen::__internal::SimdPath;
 use domegen::colour::{yxy_to_display_linear_srgb, Tonemap};
 use domegen::frame::{angle_between, sin_cos_zenith};
 use domegen::sky::preetham::kernel::SkyKernelF32;
 use domegen::sky::{sun_from_degrees, Preetham1999};
+use domegen::SimdPath;
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::fmt::Write as _;
 use std::time::Instant;

@@ -20,7 +20,8 @@
 //! ```
 //!
 //! A sequence goes through [`timelapse::run`]; the cheapest tessellation meeting a
-//! colour-error bound through [`max_error`]. Every failure is an [`Error`]; an input out
+//! colour-error bound through [`max_error`]. The f32 kernels run on the best
+//! instruction-set path the CPU has ([`simd_path`]); [`set_simd_override`] forces one. Every failure is an [`Error`]; an input out
 //! of range is a [`ParameterError`] naming its [`Parameter`].
 //!
 //! The modules below hold the building blocks (dependencies point down the list):
@@ -68,6 +69,7 @@ pub use pipeline::outputs::{EnvironmentOutput, GlbOutput, OsgtOutput, Output, Pr
 pub use pipeline::settings::DomeSettings;
 pub use pipeline::terrain::TerrainRequest;
 pub use pipeline::{max_error, timelapse};
+pub use simd::{set_override as set_simd_override, simd_path, SimdError, SimdPath};
 pub use sky::{sun_from_degrees, Conditions, Model, ModelKind, SkyModel};
 
 /// The `domegen` command's entry point (`src/main.rs` calls it): parses the process's
@@ -78,14 +80,14 @@ pub fn cli_main() -> std::process::ExitCode {
 }
 
 /// What the repository's own benchmarks, examples and tests measure below the library's
-/// surface: the instruction-set paths of the f32 kernels, the bake stage alone, and a
+/// surface: the f32 kernels' block width, the bake stage alone, and a
 /// dome written on a mesh of the caller's (the accuracy example's prototype meshes).
 /// Not part of the API.
 #[doc(hidden)]
 pub mod __internal {
     pub use crate::pipeline::baked::{bake, Baked};
     pub use crate::pipeline::dome::write_dome_file;
-    pub use crate::simd::{simd_path, SimdPath, LANES};
+    pub use crate::simd::LANES;
 }
 
 /// The library's property tests: `cases` cases on a fixed seed, `DOMEGEN_PROPTEST_SEED`

@@ -20,6 +20,7 @@ pub const LANES: usize = 32;
 
 /// One compiled instruction-set variant of the f32 kernels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum SimdPath {
     /// x86-64 with AVX-512 (F, VL, BW, DQ) plus AVX2 and FMA: 16 f32 lanes per register.
     Avx512,
@@ -154,6 +155,7 @@ fn available_names() -> String {
 
 /// A SIMD path that cannot be taken.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SimdError {
     /// No path has that name.
     #[error(

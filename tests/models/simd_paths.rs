@@ -1,4 +1,4 @@
-//! Every instruction-set path of the f32 kernels ([`domegen::simd`]) that this machine has,
+//! Every instruction-set path of the f32 kernels ([`domegen::SimdPath`]) that this machine has,
 //! against the f64 reference path, over the whole domain of each model; the paths it lacks
 //! are printed as SKIPPED (`cargo test --release --test models simd_paths -- --nocapture`).
 //!
@@ -11,7 +11,6 @@
 //! Rows of 70 directions: two full blocks of [`domegen::__internal::LANES`] (32) and a padded
 //! remainder, so both code paths of each kernel run.
 
-use domegen::__internal::SimdPath;
 use domegen::bake::display_linear_rgb;
 use domegen::colour::{DisplayF32, Tonemap};
 use domegen::frame::SkyAngles;
@@ -19,6 +18,7 @@ use domegen::sky::hosek_wilkie::kernel::{column, HosekKernelF32};
 use domegen::sky::hosek_wilkie::HosekWilkie2012;
 use domegen::sky::preetham::kernel::SkyKernelF32;
 use domegen::sky::Preetham1999;
+use domegen::SimdPath;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestRunner};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -57,7 +57,7 @@ fn paths() -> Vec<SimdPath> {
     eprintln!(
         "testing simd paths {:?}; detected {}",
         have.iter().map(|p| p.name()).collect::<Vec<_>>(),
-        domegen::__internal::simd_path()
+        domegen::simd_path()
     );
     have
 }

@@ -1565,11 +1565,11 @@ fn domegen_simd(args: &[&str], dir: &Path, simd: &str) -> Output {
 fn bad_domegen_simd_values_are_refused_with_the_paths_this_cpu_has() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let have: Vec<&str> = domegen::__internal::SimdPath::available()
+    let have: Vec<&str> = domegen::SimdPath::available()
         .iter()
         .map(|p| p.name())
         .collect();
-    let missing = domegen::__internal::SimdPath::ALL
+    let missing = domegen::SimdPath::ALL
         .iter()
         .find(|p| !p.is_available())
         .map(|p| p.name());
