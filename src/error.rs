@@ -5,8 +5,10 @@ use std::borrow::Cow;
 use std::fmt;
 use std::path::PathBuf;
 
-/// An input quantity of the library that can be out of range.
+/// An input of the library: a quantity that can be out of range, or an option a message
+/// names. Messages name a parameter inside their text by [`Parameter::mention`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Parameter {
     /// Atmospheric turbidity T (dimensionless).
     Turbidity,
@@ -18,7 +20,7 @@ pub enum Parameter {
     Segments,
     /// Bands of the dome from the zenith to the horizon.
     Rings,
-    /// The `--max-error` bound, CIEDE2000.
+    /// The bound on a searched tessellation's colour error, CIEDE2000.
     MaxError,
     /// Dome radius in metres.
     Radius,
@@ -94,6 +96,22 @@ pub enum Parameter {
     Ozone,
     /// Scattering orders of the physical sky model (1 = single scattering).
     ScatteringOrders,
+    /// Whether the sky is baked into a texture rather than vertex colours.
+    Texture,
+    /// The folder a sequence is written to.
+    OutDir,
+    /// Whether a run may replace the sequence a folder holds.
+    Overwrite,
+    /// Whether frames with the sun beyond a model's range are written as night skies.
+    Night,
+}
+
+impl Parameter {
+    /// The parameter as a message names it inside a sentence: its name in quotes
+    /// (`‘segments’`). The command shows the flag that sets it in its place.
+    pub fn mention(self) -> String {
+        format!("‘{self}’")
+    }
 }
 
 impl fmt::Display for Parameter {
@@ -142,6 +160,10 @@ impl fmt::Display for Parameter {
             Parameter::Altitude => "altitude (m)",
             Parameter::Ozone => "ozone (DU)",
             Parameter::ScatteringOrders => "scattering orders",
+            Parameter::Texture => "texture",
+            Parameter::OutDir => "output folder",
+            Parameter::Overwrite => "overwrite",
+            Parameter::Night => "night frames",
         })
     }
 }
@@ -149,6 +171,7 @@ impl fmt::Display for Parameter {
 /// A parameter outside its valid domain, caught once in a constructor.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{parameter} {value} is outside the allowed range {allowed}: {why}")]
+#[non_exhaustive]
 pub struct ParameterError {
     /// Which quantity.
     pub parameter: Parameter,
@@ -179,6 +202,7 @@ impl ParameterError {
 
 /// Everything that can go wrong building or viewing a terrain.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum TerrainError {
     /// An input of the existing kinds (e.g. [`crate::error::Parameter::GroundAlbedo`]).
     #[error(transparent)]
@@ -218,8 +242,74 @@ impl TerrainError {
     }
 }
 
+/// A file format the library writes and reads back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Format {
+    /// A dome's glTF binary (`.glb`).
+    Glb,
+    /// An animated sequence's glTF binary (`.glb` with morph targets).
+    AnimatedGlb,
+    /// An 8-bit sRGB PNG image (texture, preview).
+    Png,
+    /// An OpenSceneGraph ASCII scene (`.osgt`).
+    Osgt,
+    /// An equirectangular environment map (`.hdr`, `.exr`).
+    Environment,
+}
+
+/// Why a file could not be encoded, or why the bytes read back do not hold what was
+/// written; the message is the reason alone (the caller adds the file).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FormatError {
+    /// The content cannot be encoded in `format`.
+    #[error("{why}")]
+    Encoding {
+        /// The format being written.
+        format: Format,
+        /// What went wrong.
+        why: String,
+    },
+    /// The bytes do not decode to the content (the first mismatch found).
+    #[error("{why}")]
+    Mismatch {
+        /// The format being read back.
+        format: Format,
+        /// The first difference, or why the bytes do not decode.
+        why: String,
+    },
+}
+
+impl FormatError {
+    /// The encoding failure of `format` with the reason `why`, as a function for `map_err`.
+    pub fn encoding(format: Format) -> impl FnOnce(String) -> Self {
+        move |why| Self::Encoding { format, why }
+    }
+
+    /// The read-back mismatch of `format` with the reason `why`, as a function for `map_err`.
+    pub fn mismatch(format: Format) -> impl FnOnce(String) -> Self {
+        move |why| Self::Mismatch { format, why }
+    }
+
+    /// The format concerned.
+    pub fn format(&self) -> Format {
+        match self {
+            Self::Encoding { format, .. } | Self::Mismatch { format, .. } => *format,
+        }
+    }
+}
+
+/// A format error inside a check that reports text (a nested file's mismatch).
+impl From<FormatError> for String {
+    fn from(e: FormatError) -> Self {
+        e.to_string()
+    }
+}
+
 /// Everything that can go wrong when producing a dome.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// An input outside its domain.
     #[error(transparent)]

@@ -8,9 +8,10 @@
 pub mod environment;
 pub mod grid;
 mod srgb8;
-pub mod sun_disc;
+pub(crate) mod sun_disc;
 
 pub use srgb8::Srgb8Encoder;
+pub use sun_disc::DiscOverlay;
 
 pub use grid::display_linear_rgb;
 
@@ -22,10 +23,10 @@ use crate::sky::SkyModel;
 use image::RgbImage;
 use rayon::prelude::*;
 use std::f64::consts::{FRAC_PI_2, TAU};
-use sun_disc::DiscOverlay;
 
 /// How `COLOR_0` is stored in the file. Values are linear in every case.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum ColourEncoding {
     /// 32-bit float `VEC3` (the default): the baked value exactly.
     #[default]
@@ -67,6 +68,7 @@ impl ColourEncoding {
 
 /// The arithmetic a bake evaluates the sky in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum Precision {
     /// The vectorised f32 kernel of [`crate::sky::preetham::kernel`] (the default): within 2e-6 of the
     /// f64 path in linear RGB over the whole domain (see `tests/models/fast_path.rs`).
@@ -162,7 +164,7 @@ pub fn texel_angles(spec: TextureSpec, column: u32, row: u32) -> SkyAngles {
 
 /// Bakes the sky into an sRGB-encoded 8-bit texture, each texel evaluated at its own
 /// centre direction (not interpolated from vertices), with the solar disc drawn per
-/// texel when one is given ([`sun_disc::DiscOverlay`]).
+/// texel when one is given ([`DiscOverlay`]).
 pub fn bake_texture(
     sky: &dyn SkyModel,
     spec: TextureSpec,

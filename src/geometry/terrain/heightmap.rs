@@ -12,7 +12,7 @@ use std::path::Path;
 /// Errors name the path and the reason: a missing or unreadable file, a file that is not
 /// a decodable image, a colour (non-greyscale) image, or fewer than 2 × 2 pixels; a
 /// file that is not regular, larger than 256 MiB or declares more than 2²⁶ pixels is
-/// refused before it is decoded ([`crate::geometry::heightmap`]).
+/// refused before it is decoded (`geometry::heightmap`).
 pub fn load_heightmap(path: &Path) -> Result<HeightField, TerrainError> {
     let fail = |why: String| TerrainError::Heightmap {
         path: path.to_path_buf(),
@@ -28,7 +28,10 @@ pub fn load_heightmap(path: &Path) -> Result<HeightField, TerrainError> {
                 Parameter::HeightmapSize,
                 format!("{size} ({})", path.display()),
                 "at most 67108864 pixels (8192 × 8192), each side at most 65536",
-                "every pixel becomes a height sample in memory, and the mesh keeps at most 16777216 vertices after --decimate",
+                format!(
+                    "every pixel becomes a height sample in memory, and the mesh keeps at most 16777216 vertices after {}",
+                    Parameter::Decimate.mention()
+                ),
             ))
         }
     };

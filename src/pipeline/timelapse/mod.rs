@@ -16,12 +16,12 @@
 //! - **Never lose work**: each frame is written to a temporary file in the folder, read
 //!   back and verified, then renamed; an interrupted run leaves only complete frames
 //!   (stray `.domegen-*.part` files of a killed run are swept by the next run, see
-//!   [`crate::export::lock`]). `resume` keeps frames already present whose metadata
+//!   `export::lock`). `resume` keeps frames already present whose metadata
 //!   match this run exactly and whose content hashes verify: the SHA-256 of the BIN
 //!   chunk each frame records in its extras (`bin_sha256`), and the SHA-256 of the whole
 //!   file the manifest records per frame (`sha256`), when an earlier manifest has it.
 //! - **One sequence per folder**: a run holds the folder through a directory handle and
-//!   its lock files ([`crate::export::lock`]); a second run of the same shard, a
+//!   its lock files (`export::lock`); a second run of the same shard, a
 //!   different sequence or a single dome is refused naming the holder's PID. A folder
 //!   holding a different sequence is refused unless `overwrite`: then the new frames are
 //!   staged and committed together with the manifest, so a failed run leaves the old
@@ -87,6 +87,7 @@ pub struct RunOptions {
 
 /// What happened to one frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum FrameStatus {
     /// Rendered and written by this run.
     Written,
@@ -385,7 +386,11 @@ fn run_with(
             if !listed.is_some_and(|(_, h)| is_recorded_frame(&bytes, h)) {
                 return Err(Error::OutputPath {
                     path: folder.shown_at(name),
-                    why: "is not a frame of the sequence this folder holds (its manifest does not list it, or its content differs), so --overwrite does not replace it: move it away, or choose another --out-dir".into(),
+                    why: format!(
+                        "is not a frame of the sequence this folder holds (its manifest does not list it, or its content differs), so {} does not replace it: move it away, or choose another {}",
+                        crate::error::Parameter::Overwrite.mention(),
+                        crate::error::Parameter::OutDir.mention()
+                    ),
                 });
             }
         }
@@ -582,16 +587,17 @@ fn encode_frame(
     let mut dome = assemble(sky, mesh, settings, &parts, std::mem::take(extras))?;
     // The BIN chunk does not depend on the extras: build it once, hash it, record the
     // hash in the extras, then pack the file.
-    let mut encoded = glb::encode_parts(&dome.content()).map_err(Error::Encode)?;
+    let mut encoded =
+        glb::encode_parts(&dome.content()).map_err(|e| Error::Encode(e.to_string()))?;
     dome.extras
         .insert(BIN_HASH_KEY.into(), sha256_hex(encoded.bin()).into());
     encoded
         .set_mesh_extras(&dome.extras)
-        .map_err(Error::Encode)?;
-    let bytes = encoded.to_glb().map_err(Error::Encode)?;
+        .map_err(|e| Error::Encode(e.to_string()))?;
+    let bytes = encoded.to_glb().map_err(|e| Error::Encode(e.to_string()))?;
     glb::verify(&bytes, &dome.content()).map_err(|why| Error::Verification {
         path: target.given.clone(),
-        why,
+        why: why.to_string(),
     })?;
     *extras = std::mem::take(&mut dome.extras);
     Ok(bytes)
