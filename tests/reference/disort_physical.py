@@ -51,8 +51,14 @@ Validation (--validate; exits 1 on failure; figures written into the JSON's head
   layered medium (plane_single), (a) in the thin limit, all optical depths x 1e-2 and x 1e-3
   (the residual, orders >= 2, must fall with tau: below 1e-2 and 5x smaller at x 1e-3), and
   (b) in the omega x 1e-6 limit at full depth, the SS_disort used above (within 1e-4);
+- resolution (recorded, not checked): 64 streams with 128 moments, and 100 layers, at 555 nm
+  with the sun at 75 deg and T 6 (resolution());
 - orders >= 2 at 555 nm against physical_montecarlo.trace (the Monte Carlo of this folder,
   spherical) on two suns, T 3, ground albedo 0.1: within 3 standard errors + 2 %.
+
+Needs numpy and nanodisort (pip install numpy nanodisort; 0.3.0 binds cdisort 2.1.3). The run
+is deterministic (the Monte Carlo is seeded) and takes 12-16 minutes on 2 cores, 4-6 of them
+the Monte Carlo. The path ratio of the written skies is 0.93-1.00.
 
     python3 tests/reference/disort_physical.py             # rewrite tests/data/disort_physical.json
     python3 tests/reference/disort_physical.py --validate  # the checks above only
@@ -185,7 +191,7 @@ def optics(ext, scale=1.0, omega_scale=1.0, absorb=True):
 
 def solve(ext, mu0, umu, phi, albedo, scale=1.0, omega_scale=1.0, absorb=True, spher=True,
           correction=True):
-    """DISORT per cell: (uu (48, numu, 2, nphi), flup, rfldn, rfldir (48, 2)) at tau 0 and bottom."""
+    """DISORT per cell: (uu (cells, numu, 2, nphi), flup, rfldn, rfldir (cells, 2)) at tau 0 and bottom."""
     dtau, ssalb, pmom = optics(ext, scale, omega_scale, absorb)
     s = nd.BatchSolver(nthreads=2)
     s.nstr, s.nlyr, s.nmom = NSTR, NLYR, NMOM
@@ -201,13 +207,13 @@ def solve(ext, mu0, umu, phi, albedo, scale=1.0, omega_scale=1.0, absorb=True, s
         s.set_zd(levels_m() / 1000.0)
     s.set_umu(np.asarray(umu, float))
     s.set_phi(np.asarray(phi, float))
-    s.allocate(len(WL))
-    s.set_utau_batched(np.stack([np.zeros(len(WL)), dtau.sum(axis=1)], axis=1))
+    s.allocate(ext.shape[1])
+    s.set_utau_batched(np.stack([np.zeros(ext.shape[1]), dtau.sum(axis=1)], axis=1))
     s.set_dtauc(dtau)
     s.set_ssalb(ssalb)
     s.set_pmom(pmom)
-    s.set_fbeam(np.ones(len(WL)))
-    s.set_albedo(np.full(len(WL), albedo))
+    s.set_fbeam(np.ones(ext.shape[1]))
+    s.set_albedo(np.full(ext.shape[1], albedo))
     s.solve()
     return np.array(s.uu), np.array(s.flup), np.array(s.rfldn), np.array(s.rfldir), dtau, ssalb
 
@@ -408,8 +414,37 @@ def validate():
             print(f"MC sun {zs:g} view ({a:g}, {b:g}): DISORT {dis:.4e} MC {mc:.4e} +- {err:.1e} "
                   f"ratio {dis / mc:.4f}{'' if good else '  FAIL'}", flush=True)
     figs["orders_2plus_vs_monte_carlo_555nm_T3_albedo0.1"] = mc_rows
+    figs["resolution"] = resolution()
     figs["passed"] = bool(ok)
     return figs, ok
+
+
+def resolution():
+    """DISORT's orders >= 2 and single scattering at 555 nm, sun at 75 deg, T 6, albedo 0.1,
+    with 64 streams and 128 moments, and with 100 layers, against the set-up used: the
+    largest relative change over views 0-85 deg at five azimuths."""
+    global NSTR, NLYR, NMOM, CHI_CS, CHI_R
+    saved = NSTR, NLYR, NMOM, CHI_CS, CHI_R
+    ext = coefficients(6.0)[:, 19:20]
+    mu0 = math.cos(math.radians(75.0))
+    umu = -np.cos(np.radians([0.0, 30.0, 60.0, 72.0, 78.0, 85.0]))
+    phis = [0.0, 20.0, 45.0, 90.0, 180.0]
+    parts = {}
+    try:
+        for label, (nstr, nlyr, nmom) in (("base", saved[:3]), ("streams_64_moments_128", (64, NLYR, 128)),
+                                          ("layers_100", (NSTR, 100, NMOM))):
+            NSTR, NLYR, NMOM = nstr, nlyr, nmom
+            CHI_CS = legendre_moments(lambda m: ref.cornette_shanks(m, CS_G), nmom)
+            CHI_R = legendre_moments(ref.rayleigh_phase, nmom)
+            tot = solve(ext, mu0, umu, phis, 0.1)[0][0, :, 1, :]
+            ss = solve(ext, mu0, umu, phis, 0.0, omega_scale=EPS)[0][0, :, 1, :] / EPS
+            parts[label] = (tot - ss, ss)
+    finally:
+        NSTR, NLYR, NMOM, CHI_CS, CHI_R = saved
+    base = parts.pop("base")
+    return {label: {"orders_2plus_max_rel_change": float(np.max(np.abs(v[0] / base[0] - 1))),
+                    "single_max_rel_change": float(np.max(np.abs(v[1] / base[1] - 1)))}
+            for label, v in parts.items()}
 
 
 CASES = [(zs, T) for zs in (30.0, 60.0, 75.0) for T in (1.5, 3.0, 6.0)]
