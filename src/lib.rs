@@ -42,6 +42,7 @@
 
 pub mod aerial;
 pub mod bake;
+pub mod celestial;
 pub mod colour;
 pub mod error;
 pub mod export;

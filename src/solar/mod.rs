@@ -30,6 +30,6 @@ mod position;
 pub use civil::{is_leap_year, UtcDateTime, MAX_YEAR, MIN_YEAR};
 pub use observer::{Observer, ELEVATION_RANGE_M, LATITUDE_RANGE_DEG, LONGITUDE_RANGE_DEG};
 pub use position::{
-    delta_t_estimate, geocentric, spa, spa_with_estimated_delta_t, Geocentric, SolarPosition,
-    DEFAULT_ATMOS_REFRACT_DEG, SUN_RADIUS_DEG,
+    delta_t_estimate, geocentric, refraction_deg, spa, spa_with_estimated_delta_t, Geocentric,
+    SolarPosition, DEFAULT_ATMOS_REFRACT_DEG, SUN_RADIUS_DEG,
 };

@@ -157,6 +157,21 @@ pub fn spa_with_estimated_delta_t(time: &UtcDateTime, observer: &Observer) -> So
         .expect("validated observer and time with the estimated delta T stay in the SPA's domain")
 }
 
+/// Atmospheric refraction in degrees the SPA adds to a geometric elevation
+/// `elevation_no_refraction_deg` (e0) seen by `observer`: equation 42,
+/// Δe = (P/1010)(283/(273 + T)) · 1.02 / (60 tan(e0 + 10.3/(e0 + 5.11))), the formula
+/// [`spa`] applies through `solar-positioning`, with its cutoff: 0 while e0 ≤ −0.83337°
+/// (see [`DEFAULT_ATMOS_REFRACT_DEG`]) or the pressure is 0. Other bodies (the Moon,
+/// stars) take their refraction from here so every light of the sky bends alike.
+pub fn refraction_deg(elevation_no_refraction_deg: f64, observer: &Observer) -> f64 {
+    let e0 = elevation_no_refraction_deg;
+    if observer.pressure_mbar() <= 0.0 || e0 <= -(SUN_RADIUS_DEG + DEFAULT_ATMOS_REFRACT_DEG) {
+        return 0.0;
+    }
+    (observer.pressure_mbar() / 1010.0) * (283.0 / (273.0 + observer.temperature_c())) * 1.02
+        / (60.0 * (e0 + 10.3 / (e0 + 5.11)).to_radians().tan())
+}
+
 /// The observer-independent SPA quantities at `time` with ΔT = `delta_t_s` seconds;
 /// errors as [`spa`]'s.
 pub fn geocentric(time: &UtcDateTime, delta_t_s: f64) -> Result<Geocentric, ParameterError> {
@@ -203,5 +218,24 @@ pub fn delta_t_estimate(year: f64) -> f64 {
         long_term_parabola(year) + (crate_value(FIRST) - long_term_parabola(FIRST))
     } else {
         crate_value(year)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// [`refraction_deg`] is the refraction [`spa`] applies (the crate's equation 42).
+    #[test]
+    fn refraction_matches_the_spa() {
+        for (hour, pressure, temperature) in
+            [(7, 1010.0, 10.0), (9, 800.0, -20.0), (12, 1030.0, 35.0)]
+        {
+            let observer = Observer::new(48.0, 11.0, 500.0, pressure, temperature).unwrap();
+            let time = UtcDateTime::new(2026, 3, 20, hour, 30, 0.0).unwrap();
+            let p = spa(&time, &observer, 69.0).unwrap();
+            let ours = refraction_deg(p.elevation_no_refraction_deg(), &observer);
+            assert!((ours - (p.elevation_deg() - p.elevation_no_refraction_deg())).abs() < 1e-12);
+        }
     }
 }
