@@ -148,9 +148,9 @@ pub(crate) fn mean_obliquity_deg(t: f64) -> f64 {
 /// same page.
 pub(crate) fn nutation_deg(t: f64) -> (f64, f64) {
     let omega =
-        (125.044_52 - 1934.136_261 * t + 0.002_070_8 * t * t + t * t * t / 450_000.0).to_radians();
-    let l = (280.4665 + 36_000.7698 * t).to_radians();
-    let lp = (218.3165 + 481_267.8813 * t).to_radians();
+        (125.044_52 - 1_934.136_261 * t + 0.002_070_8 * t * t + t * t * t / 450_000.0).to_radians();
+    let l = (280.4665 + 36_000.769_8 * t).to_radians();
+    let lp = (218.3165 + 481_267.881_3 * t).to_radians();
     let dpsi = -17.20 * omega.sin() - 1.32 * (2.0 * l).sin() - 0.23 * (2.0 * lp).sin()
         + 0.21 * (2.0 * omega).sin();
     let deps = 9.20 * omega.cos() + 0.57 * (2.0 * l).cos() + 0.10 * (2.0 * lp).cos()

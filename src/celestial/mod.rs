@@ -23,9 +23,13 @@
 //!   (Ballesteros 2012), the Moon's illuminance (Krisciunas & Schaefer 1991).
 //!
 //! Precision, measured against Skyfield 1.55 with JPL DE421 and the IAU 2000A/2006
-//! chain at three places and four dates from 1950 to 2050 (`tests/models/celestial.rs`):
-//! stars within 0.002° in altitude and azimuth·cos(altitude), the Moon within 0.01°,
-//! its illuminated fraction within 0.001 and its distance within 0.01 %. The error
+//! chain at three places (equator, 60° N, 70° S) and four dates (1950, 2000, 2026,
+//! 2050) with Skyfield's ΔT (`tests/models/celestial.rs`): 20 bright stars within
+//! 0.00015° (0.5″) in altitude and azimuth·cos(altitude); the Moon within 0.0012° (4″),
+//! its illuminated fraction within 0.0001 and its distance within 0.008 %. Refraction
+//! (the SPA's equation 42, a Saemundsson-type formula) differs from Skyfield's Bennett
+//! formula by at most 0.0011° above the horizon at 1010 hPa and 10 °C; below
+//! −0.83337° it is off, where Skyfield's still applies to −1°. The error
 //! grows away from J2000 with the truncated series (Meeus quotes 10″ for the Moon's
 //! longitude over a few millennia); [`Instant::new`] refuses years outside
 //! [`YEAR_RANGE`] (1583 to 3000). Conventions follow `crate::solar`: degrees, longitude

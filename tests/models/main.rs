@@ -8,6 +8,7 @@
 mod common;
 
 mod aerial;
+mod celestial;
 mod delta_e;
 mod fast_path;
 mod hosek_wilkie;
