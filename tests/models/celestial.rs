@@ -107,6 +107,7 @@ fn moon_matches_skyfield() {
     let data = reference();
     let (mut worst, mut worst_at) = (0.0_f64, String::new());
     let (mut worst_fraction, mut worst_distance, mut worst_refracted) = (0.0_f64, 0.0_f64, 0.0_f64);
+    let mut worst_chi = 0.0_f64;
     for case in data["cases"].as_array().unwrap() {
         let (instant, observer, label) = case_setup(case);
         let want = &case["moon"];
@@ -138,6 +139,12 @@ fn moon_matches_skyfield() {
         );
         let di = (m.phase_angle_deg - f(&want["phase_angle_deg"])).abs();
         assert!(di <= 0.05, "Moon at {label}: phase angle Δ {di}°");
+        let dchi = ((m.bright_limb_angle_deg - f(&want["bright_limb_angle_deg"]) + 540.0)
+            .rem_euclid(360.0)
+            - 180.0)
+            .abs();
+        assert!(dchi <= 0.05, "Moon at {label}: bright limb Δ {dchi}°");
+        worst_chi = worst_chi.max(dchi);
         if f(&want["alt_deg"]) > 10.0 {
             let dr = (h.altitude_refracted_deg - f(&want["alt_refracted_deg"])).abs();
             assert!(
@@ -148,7 +155,7 @@ fn moon_matches_skyfield() {
         }
     }
     eprintln!(
-        "Moon: worst {worst:.6}° ({worst_at}); fraction {worst_fraction:.6}; distance {worst_distance:.2e}; refracted above 10° {worst_refracted:.6}°"
+        "Moon: worst {worst:.6}° ({worst_at}); fraction {worst_fraction:.6}; distance {worst_distance:.2e}; refracted above 10° {worst_refracted:.6}°; bright limb {worst_chi:.6}°"
     );
 }
 

@@ -21,6 +21,7 @@ import os
 
 from skyfield import almanac  # noqa: F401  (the package the fraction comes from)
 from skyfield.api import Star, load, load_file, wgs84
+from skyfield.trigonometry import position_angle_of
 from skyfield_data import get_skyfield_data_path
 
 ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
@@ -84,12 +85,16 @@ def main():
             alt, az, dist = app.altaz()
             ralt, _, _ = app.altaz(temperature_C=TEMPERATURE_C, pressure_mbar=PRESSURE_MBAR)
             geo = earth.at(t).observe(moon).apparent()
+            m_ra, m_dec, _ = geo.radec(epoch="date")
+            s_ra, s_dec, _ = earth.at(t).observe(sun).apparent().radec(epoch="date")
+            chi = position_angle_of((m_dec, m_ra), (s_dec, s_ra))
             case["moon"] = {
                 "alt_deg": alt.degrees, "az_deg": az.degrees,
                 "alt_refracted_deg": ralt.degrees, "distance_km": dist.km,
                 "geocentric_distance_km": geo.distance().km,
                 "fraction_illuminated": float(geo.fraction_illuminated(sun)),
                 "phase_angle_deg": float(geo.phase_angle(sun).degrees),
+                "bright_limb_angle_deg": float(chi.degrees),
             }
             cases.append(case)
     out = os.path.join(ROOT, "tests", "data", "celestial_skyfield.json")
