@@ -27,12 +27,11 @@
 //! 2050) with Skyfield's ΔT (`tests/models/celestial.rs`): 20 bright stars within
 //! 0.00015° (0.5″) in altitude and azimuth·cos(altitude); the Moon within 0.0012° (4″),
 //! its illuminated fraction within 0.0001, its bright-limb angle within 0.005° and its
-//! distance within 0.008 %. Refraction
-//! (the SPA's equation 42, a Saemundsson-type formula) differs from Skyfield's Bennett
-//! formula by at most 0.0011° above the horizon at 1010 hPa and 10 °C; below
-//! −0.83337° it is off, where Skyfield's still applies to −1°. The error
-//! grows away from J2000 with the truncated series (Meeus quotes 10″ for the Moon's
-//! longitude over a few millennia); [`Instant::new`] refuses years outside
+//! distance within 0.008 %. Refraction (the SPA's equation 42, a Saemundsson-type
+//! formula) differs from Skyfield's Bennett formula by at most 0.0011° above the horizon
+//! at 1010 hPa and 10 °C; below −0.83337° it is off, where Skyfield's still applies to
+//! −1°. The error grows away from J2000 with the truncated series (Meeus quotes 10″ for
+//! the Moon's longitude over a few millennia); [`Instant::new`] refuses years outside
 //! [`YEAR_RANGE`] (1583 to 3000). Conventions follow `crate::solar`: degrees, longitude
 //! east positive, compass azimuth from north toward east, civil time read as UT1.
 

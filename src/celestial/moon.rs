@@ -94,7 +94,9 @@ pub fn moon(instant: &Instant, observer: &Observer) -> Result<MoonPosition, Para
         sun.declination_deg.to_radians(),
     );
     let sun_km = sun.earth_sun_distance_au * AU_KM;
-    // Meeus eq. 48.2: geocentric elongation ψ; eq. 48.3: phase angle i.
+    // Meeus eq. 48.2: geocentric elongation ψ; eq. 48.3: phase angle i. (Computed here:
+    // `astro::lunar::illum_frac_frm_eq_coords` takes the arccosine of the separation
+    // `EqPoint::anglr_sepr` already returns as an angle.)
     let cos_psi = dec0.sin() * dec.sin() + dec0.cos() * dec.cos() * (ra0 - ra).cos();
     let psi = cos_psi.clamp(-1.0, 1.0).acos();
     let i = (sun_km * psi.sin()).atan2(distance_km - sun_km * psi.cos());
