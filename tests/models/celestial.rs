@@ -107,7 +107,7 @@ fn moon_matches_skyfield() {
     let data = reference();
     let (mut worst, mut worst_at) = (0.0_f64, String::new());
     let (mut worst_fraction, mut worst_distance, mut worst_refracted) = (0.0_f64, 0.0_f64, 0.0_f64);
-    let mut worst_chi = 0.0_f64;
+    let (mut worst_chi, mut worst_delta_t, mut worst_own) = (0.0_f64, 0.0_f64, 0.0_f64);
     for case in data["cases"].as_array().unwrap() {
         let (instant, observer, label) = case_setup(case);
         let want = &case["moon"];
@@ -145,6 +145,21 @@ fn moon_matches_skyfield() {
             .abs();
         assert!(dchi <= 0.05, "Moon at {label}: bright limb Δ {dchi}°");
         worst_chi = worst_chi.max(dchi);
+        // With domegen's own ΔT estimate instead of Skyfield's.
+        let own = Instant::with_estimated_delta_t(instant.time()).unwrap();
+        worst_delta_t = worst_delta_t.max((own.delta_t_s() - instant.delta_t_s()).abs());
+        let mh = moon(&own, &observer).unwrap().horizontal;
+        let (da, dz) = errors(
+            mh.altitude_deg,
+            mh.azimuth_deg,
+            f(&want["alt_deg"]),
+            f(&want["az_deg"]),
+        );
+        assert!(
+            da <= MOON_TOL_DEG && dz <= MOON_TOL_DEG,
+            "Moon at {label}, own ΔT: Δalt {da}°, Δaz·cos {dz}°"
+        );
+        worst_own = worst_own.max(da.max(dz));
         if f(&want["alt_deg"]) > 10.0 {
             let dr = (h.altitude_refracted_deg - f(&want["alt_refracted_deg"])).abs();
             assert!(
@@ -155,7 +170,7 @@ fn moon_matches_skyfield() {
         }
     }
     eprintln!(
-        "Moon: worst {worst:.6}° ({worst_at}); fraction {worst_fraction:.6}; distance {worst_distance:.2e}; refracted above 10° {worst_refracted:.6}°; bright limb {worst_chi:.6}°"
+        "Moon: worst {worst:.6}° ({worst_at}); fraction {worst_fraction:.6}; distance {worst_distance:.2e}; refracted above 10° {worst_refracted:.6}°; bright limb {worst_chi:.6}°; with the estimated ΔT (up to {worst_delta_t:.1} s off) {worst_own:.6}°"
     );
 }
 
