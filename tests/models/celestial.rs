@@ -221,3 +221,28 @@ proptest! {
         prop_assert_eq!(Instant::with_estimated_delta_t(&time).unwrap_err().parameter, domegen::Parameter::Date);
     }
 }
+
+/// At the poles the altitude of a star is its apparent declination (up to the sign of
+/// the latitude) and the Moon's direction stays a finite unit vector.
+#[test]
+fn poles() {
+    use domegen::celestial::apparent_place;
+    let time = UtcDateTime::new(2026, 12, 18, 3, 15, 0.0).unwrap();
+    let instant = Instant::with_estimated_delta_t(&time).unwrap();
+    for lat in [90.0, -90.0] {
+        let observer = Observer::with_standard_atmosphere(lat, 0.0, 0.0).unwrap();
+        for hr in [424, 2491, 4730] {
+            let star = star_by_hr(hr).unwrap();
+            let dec = apparent_place(star, &instant).dec_deg;
+            let p = star_position(star, &instant, &observer);
+            assert!(
+                (p.altitude_deg - dec * lat.signum()).abs() < 1e-9,
+                "HR {hr} at {lat}"
+            );
+            assert!(unit_and_finite(p.direction()));
+        }
+        assert!(unit_and_finite(
+            moon(&instant, &observer).unwrap().horizontal.direction()
+        ));
+    }
+}
