@@ -21,8 +21,8 @@
 //!
 //! A sequence goes through [`timelapse::run`]; the cheapest tessellation meeting a
 //! colour-error bound through [`max_error`]. The f32 kernels run on the best
-//! instruction-set path the CPU has ([`simd_path`]); [`set_simd_override`] forces one. Every failure is an [`Error`]; an input out
-//! of range is a [`ParameterError`] naming its [`Parameter`].
+//! instruction-set path the CPU has ([`simd_path`]); [`set_simd_override`] forces one.
+//! Every failure is an [`Error`]; an input out of range is a [`ParameterError`] naming its [`Parameter`].
 //!
 //! The modules below hold the building blocks (dependencies point down the list):
 //! - [`export`]: the file formats (`.glb`, `.png`, `.osgt`, `.hdr`/`.exr`);
@@ -33,6 +33,7 @@
 //! - [`sky`]: the seam, each model's domain, the models (knows nothing of meshes,
 //!   images or glTF);
 //! - [`sun`]: the sun's light — spectral transmittance, illuminance, colour, disc;
+//! - [`celestial`]: the stars' and the Moon's apparent places and brightness inputs;
 //! - [`solar`]: the sun's position from date, time and place;
 //! - [`colour`]: XYZ → display → linear sRGB, tone maps, the sRGB curve, CIEDE2000;
 //! - [`frame`], [`error`]: the frame and angles, the error types.
@@ -44,6 +45,7 @@ extern crate self as domegen;
 
 pub mod aerial;
 pub mod bake;
+pub mod celestial;
 mod cli;
 pub mod colour;
 pub mod error;
