@@ -216,6 +216,8 @@ fn bench_timelapse(c: &mut Criterion) {
                 sun_disc: false,
                 night: false,
                 overwrite: false,
+                frame_outputs: Default::default(),
+                keep_charts: None,
             };
             let model = domegen::sky::Model::new(
                 domegen::sky::ModelKind::Preetham1999,

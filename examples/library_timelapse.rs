@@ -26,6 +26,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         sun_disc: true,
         night: false,
         overwrite: true,
+        frame_outputs: Default::default(),
+        keep_charts: None,
     };
     let summary = timelapse::run(&sequence, &model, &DomeSettings::default(), &options)?;
     println!(

@@ -173,6 +173,8 @@ fn main() {
             sun_disc: false,
             night: false,
             overwrite: false,
+            frame_outputs: Default::default(),
+            keep_charts: None,
         };
         let t = median_ms(if quick { 1 } else { 5 }, || {
             run(&sequence, &model, &settings, &options).unwrap();

@@ -68,6 +68,15 @@ pub enum MorphEncodingName {
     Float,
 }
 
+/// `timelapse --env`: the format of each frame's environment map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum EnvFormatName {
+    /// OpenEXR, 32-bit float RGB (frame-NNNN.exr).
+    Exr,
+    /// Radiance RGBE (frame-NNNN.hdr).
+    Hdr,
+}
+
 /// Every number on the command line is read one way: surrounding whitespace is ignored
 /// (`--turbidity " 3"` is 3, as `--sun "30 ,90"` is 30,90); paths are taken as typed.
 fn num<T: std::str::FromStr>(s: &str) -> Result<T, String>
@@ -495,6 +504,44 @@ pub struct TimelapseFlags {
     /// signed short, 8 bytes a vertex, error <= 1.5e-5) or float (12 bytes, exact).
     #[arg(long = "animate-encoding", value_enum, default_value_t = MorphEncodingName::Snorm16, value_name = "ENCODING")]
     pub animate_encoding: MorphEncodingName,
+
+    /// Also write each frame's all-sky preview chart beside it, out-dir/frame-NNNN.png
+    /// (zenith at the centre, north at the top, east on the left, as seen looking up).
+    #[arg(long)]
+    pub preview: bool,
+
+    /// Side of each frame's preview chart (--preview) and of the --preview-animation
+    /// frames, in pixels.
+    #[arg(long = "preview-size", default_value_t = 512, value_name = "PIXELS", value_parser = num::<u32>)]
+    pub preview_size: u32,
+
+    /// Also write each frame's equirectangular HDR environment map beside it,
+    /// out-dir/frame-NNNN.exr or .hdr: linear sRGB with luminance in kcd/m² (x 2^EV), no
+    /// tone map; north at u = 1/4, east at the centre; lower half a ground of
+    /// --ground-albedo.
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub env: Option<EnvFormatName>,
+
+    /// Width of each frame's environment map in pixels (height = width/2), even.
+    #[arg(long = "env-width", default_value_t = 2048, value_name = "PIXELS", value_parser = num::<u32>)]
+    pub env_width: u32,
+
+    /// Also write each frame as an OpenSceneGraph scene beside it, out-dir/frame-NNNN.osgt
+    /// (+Z up, sRGB-encoded vertex colours, lighting off). Needs vertex colours (no
+    /// --texture).
+    #[arg(long)]
+    pub osgt: bool,
+
+    /// Also write the frames' all-sky preview charts as one animated PNG (APNG, looping),
+    /// one frame per frame with a dome, each --preview-size pixels square. Not with
+    /// --shard (it needs every frame).
+    #[arg(long = "preview-animation", value_name = "FILE.png")]
+    pub preview_animation: Option<PathBuf>,
+
+    /// How long each --preview-animation frame is shown, in milliseconds (100 = 10
+    /// frames a second).
+    #[arg(long = "preview-animation-delay", default_value_t = 100, value_name = "MS", value_parser = num::<u16>)]
+    pub preview_animation_delay: u16,
 
     #[command(flatten)]
     pub dome: DomeFlags,

@@ -18,6 +18,7 @@ use domegen::solar::{Observer, UtcDateTime};
 use domegen::{Error, Parameter, ParameterError};
 
 mod flags;
+mod frame_files;
 mod help;
 mod models;
 mod ranges;
@@ -64,6 +65,8 @@ pub struct TimelapseArgs {
     pub started: std::time::Instant,
     /// Building the model's tables (once for the whole sequence).
     pub tables_time: std::time::Duration,
+    /// `--preview-animation`: the frames' preview charts as one animated PNG.
+    pub preview_animation: Option<timelapse::preview_animation::PreviewAnimation>,
 }
 
 /// What to run.

@@ -101,6 +101,7 @@ fn with_constant_ranges(mut cmd: Command) -> Command {
     use domegen::geometry::dome::{SEGMENTS_MAX, SEGMENTS_MIN};
     use domegen::geometry::terrain as t;
     use domegen::pipeline::timelapse::animate::RATE_RANGE_S_PER_HOUR as RATE;
+    use domegen::pipeline::timelapse::preview_animation::DELAY_RANGE_MS as DELAY;
     use domegen::solar::{ELEVATION_RANGE_M, LATITUDE_RANGE_DEG, LONGITUDE_RANGE_DEG};
     use domegen::solar::{MAX_YEAR, MIN_YEAR};
     let ev = domegen::colour::EXPOSURE_EV_LIMIT;
@@ -141,6 +142,10 @@ fn with_constant_ranges(mut cmd: Command) -> Command {
             range_text(ELEVATION_RANGE_M.0, ELEVATION_RANGE_M.1, " m"),
         ),
         ("animate_rate", range_text(RATE.0, RATE.1, "")),
+        (
+            "preview_animation_delay",
+            range_text(DELAY.0, DELAY.1, " ms"),
+        ),
         ("date", format!("Years {MIN_YEAR} to {MAX_YEAR}.")),
     ];
     for (id, text) in ranges {

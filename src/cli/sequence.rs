@@ -34,7 +34,7 @@ pub(super) fn validate_timelapse(
     m: &clap::ArgMatches,
     started: std::time::Instant,
 ) -> Result<TimelapseArgs, String> {
-    refuse_idle_flags(m, &t.dome, false)?;
+    refuse_idle_flags(m, &t.dome, t.env.is_some())?;
     let max_error = t
         .dome
         .max_error
@@ -45,6 +45,7 @@ pub(super) fn validate_timelapse(
     let observer =
         Observer::with_standard_atmosphere(t.lat, t.lon, t.elevation).map_err(|e| usage(&e))?;
     let (model, settings) = dome_settings(&t.dome, t.elevation.max(0.0))?;
+    let frame_outputs = frame_files::frame_outputs(&t, m, &settings)?;
     let parallelism = std::thread::available_parallelism().map_or(1, |n| n.get());
     if t.jobs > 4 * parallelism {
         return Err(format!(
@@ -87,7 +88,90 @@ pub(super) fn validate_timelapse(
             &t, path, &sequence, model.kind, &settings,
         )?),
     };
+    let write_frames = animate.is_none() || typed(m, "out_dir");
+    let preview_animation =
+        frame_files::preview_animation(&t, &sequence, model.kind, write_frames)?;
     let workers = if t.jobs == 0 { parallelism } else { t.jobs } as u64;
+    let est = estimate(
+        &model,
+        &settings,
+        workers,
+        animate.as_ref(),
+        &frame_outputs,
+        preview_animation.as_ref(),
+    );
+    check_memory(&est, memory_limit(&t.dome.max_memory)?)?;
+    let animate = animate.map(|(a, _)| a);
+    let tables = std::time::Instant::now();
+    let model = model.build()?;
+    let tables_time = tables.elapsed();
+    if animate.is_some() && !write_frames && t.resume {
+        return Err("--resume keeps frames in --out-dir, and --animate alone writes no frames: add --out-dir DIR to write (and resume) the frame folder too".into());
+    }
+    // Checked here, created only when the run starts: validation has no side effects.
+    let out_dir = t.out_dir;
+    if write_frames && !out_dir.exists() && out_dir.is_symlink() {
+        return Err(format!(
+            "--out-dir {}: is a dangling symlink; point it at a folder, remove it, or give another folder",
+            out_dir.display()
+        ));
+    }
+    if let (true, Some(a)) = (write_frames, &animate) {
+        check_outside_frames("--animate", &a.path, &out_dir)?;
+    }
+    if write_frames && out_dir.exists() && !out_dir.is_dir() {
+        return Err(format!(
+            "--out-dir {}: exists and is not a folder; give a folder for the frames",
+            out_dir.display()
+        ));
+    }
+    if write_frames && !out_dir.exists() {
+        let parent = domegen::export::stage::parent_dir(&out_dir);
+        if !parent.is_dir() {
+            return Err(format!(
+                "--out-dir {}: does not exist, and its parent {} is not a folder to create it in",
+                out_dir.display(),
+                parent.display()
+            ));
+        }
+    }
+    let preview_animation = preview_animation.map(|(a, _)| a);
+    Ok(TimelapseArgs {
+        sequence,
+        model,
+        settings,
+        options: timelapse::RunOptions {
+            out_dir,
+            resume: t.resume,
+            shard,
+            progress: !t.no_progress,
+            threads: t.jobs,
+            sun_light: t.dome.sun_light,
+            sun_disc: t.dome.sun_disc,
+            night: t.night,
+            overwrite: t.overwrite,
+            frame_outputs,
+            keep_charts: preview_animation.as_ref().map(|a| a.side),
+        },
+        write_frames,
+        started,
+        tables_time,
+        animate,
+        max_error,
+        preview_animation,
+    })
+}
+
+/// The memory estimate of a sequence: the mesh once, one frame per worker with its
+/// other files, the animated file and the preview animation, and the model's tables.
+fn estimate(
+    model: &ModelPlan,
+    settings: &DomeSettings,
+    workers: u64,
+    animate: Option<&(timelapse::animate::AnimateOptions, usize)>,
+    frame_outputs: &timelapse::FrameOutputs,
+    preview_animation: Option<&(timelapse::preview_animation::PreviewAnimation, u64)>,
+) -> domegen::pipeline::budget::Estimate {
     let mut est = domegen::pipeline::budget::Estimate::default();
     {
         use domegen::pipeline::budget as b;
@@ -102,7 +186,7 @@ pub(super) fn validate_timelapse(
                 v * b::FRAME_BYTES_PER_VERTEX + texels * b::TEXTURE_BYTES_PER_TEXEL,
             ),
         );
-        if let Some((a, keyframes)) = &animate {
+        if let Some((a, keyframes)) = animate {
             use domegen::export::glb::animated::MorphEncoding;
             let per_keyframe = match a.morph_encoding {
                 MorphEncoding::Float => b::KEYFRAME_FLOAT_BYTES_PER_VERTEX,
@@ -125,89 +209,37 @@ pub(super) fn validate_timelapse(
             None => format!("{workers} workers x "),
         };
         model.add_tables(&mut est, workers + animate.is_some() as u64, &skies_are);
+        frame_files::add_estimate(&mut est, workers, v, frame_outputs, preview_animation);
     }
-    check_memory(&est, memory_limit(&t.dome.max_memory)?)?;
-    let animate = animate.map(|(a, _)| a);
-    let tables = std::time::Instant::now();
-    let model = model.build()?;
-    let tables_time = tables.elapsed();
-    let write_frames = animate.is_none() || typed(m, "out_dir");
-    if animate.is_some() && !write_frames && t.resume {
-        return Err("--resume keeps frames in --out-dir, and --animate alone writes no frames: add --out-dir DIR to write (and resume) the frame folder too".into());
-    }
-    // Checked here, created only when the run starts: validation has no side effects.
-    let out_dir = t.out_dir;
-    if write_frames && !out_dir.exists() && out_dir.is_symlink() {
-        return Err(format!(
-            "--out-dir {}: is a dangling symlink; point it at a folder, remove it, or give another folder",
-            out_dir.display()
-        ));
-    }
-    if let (true, Some(a)) = (write_frames, &animate) {
-        check_animate_outside_frames(&a.path, &out_dir)?;
-    }
-    if write_frames && out_dir.exists() && !out_dir.is_dir() {
-        return Err(format!(
-            "--out-dir {}: exists and is not a folder; give a folder for the frames",
-            out_dir.display()
-        ));
-    }
-    if write_frames && !out_dir.exists() {
-        let parent = domegen::export::stage::parent_dir(&out_dir);
-        if !parent.is_dir() {
-            return Err(format!(
-                "--out-dir {}: does not exist, and its parent {} is not a folder to create it in",
-                out_dir.display(),
-                parent.display()
-            ));
-        }
-    }
-    Ok(TimelapseArgs {
-        sequence,
-        model,
-        settings,
-        options: timelapse::RunOptions {
-            out_dir,
-            resume: t.resume,
-            shard,
-            progress: !t.no_progress,
-            threads: t.jobs,
-            sun_light: t.dome.sun_light,
-            sun_disc: t.dome.sun_disc,
-            night: t.night,
-            overwrite: t.overwrite,
-        },
-        write_frames,
-        started,
-        tables_time,
-        animate,
-        max_error,
-    })
+    est
 }
 
-/// Refuses an `--animate` file that would land on a file of the frame folder: a frame,
-/// the manifest or one of domegen's own files there.
-fn check_animate_outside_frames(
-    animate: &std::path::Path,
+/// Refuses an output (`flag`: `--animate`, `--preview-animation`) that would land on a
+/// file of the frame folder: a frame or a frame's other file, the manifest or one of
+/// domegen's own files there.
+pub(super) fn check_outside_frames(
+    flag: &str,
+    path: &std::path::Path,
     out_dir: &std::path::Path,
 ) -> Result<(), String> {
     let canonical =
         |p: &std::path::Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
-    let parent = domegen::export::stage::parent_dir(animate);
-    let name = animate
+    let parent = domegen::export::stage::parent_dir(path);
+    let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let managed = timelapse::is_frame_name(&name)
+    let managed = timelapse::is_any_frame_name(&name)
         || name == "manifest.json"
         || name.starts_with(domegen::export::stage::TEMP_PREFIX)
         || name == domegen::export::lock::LOCK_NAME;
     if managed && canonical(&parent) == canonical(out_dir) {
         return Err(format!(
-            "--animate {}: is {} of the frame folder --out-dir {} (frames, manifest.json and domegen's lock and temporary files live there); give the animated file another name or folder",
-            animate.display(),
+            "{flag} {}: is {} of the frame folder --out-dir {} (frames, manifest.json and domegen's lock and temporary files live there); give the {} another name or folder",
+            path.display(),
             if name == "manifest.json" { "the manifest".to_string() } else { format!("the name of a file ({name})") },
-            out_dir.display()
+            out_dir.display(),
+            if flag == "--animate" { "animated file" } else { "animation" },
         ));
     }
     Ok(())
@@ -346,8 +378,22 @@ fn run_frames(
                 .join(", ")
         )
     };
+    let animation = match &t.preview_animation {
+        Some(a) => {
+            let charts: Vec<&image::RgbImage> = r.charts.iter().map(|(_, c)| c).collect();
+            let w = a.write(&charts)?;
+            format!(
+                "; preview animation {} ({} frames of {} ms, {} bytes)",
+                w.path.display(),
+                w.frames,
+                a.delay_ms,
+                w.bytes
+            )
+        }
+        None => String::new(),
+    };
     Ok(format!(
-        "wrote {} of {} frames to {} in {:.2} s ({}{} kept, {} below the horizon, {} left to other shards); manifest {}{chosen}{left}",
+        "wrote {} of {} frames to {} in {:.2} s ({}{} kept, {} below the horizon, {} left to other shards); manifest {}{chosen}{left}{animation}",
         r.count(S::Written),
         r.statuses.len(),
         t.options.out_dir.display(),

@@ -247,6 +247,15 @@ fn file_name_of(path: &Path) -> Option<String> {
     path.file_name().and_then(|n| n.to_str()).map(String::from)
 }
 
+/// SHA-256 of `bytes` as lowercase hex.
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
 /// A file written to a temporary name beside its target, not yet in place.
 /// Dropping it without committing deletes it.
 #[derive(Debug)]
@@ -317,6 +326,9 @@ pub struct Transaction {
     /// Files the commit removes (with a backup until it completes).
     removed: Vec<Target>,
     durable: bool,
+    /// With [`Transaction::hashing`], the SHA-256 (lowercase hex) of each staged file
+    /// as read back and verified, by its given path.
+    hashes: Option<Vec<(PathBuf, String)>>,
 }
 
 impl Transaction {
@@ -326,6 +338,7 @@ impl Transaction {
             staged: Vec::new(),
             removed: Vec::new(),
             durable: true,
+            hashes: None,
         }
     }
 
@@ -335,13 +348,36 @@ impl Transaction {
             staged: Vec::new(),
             removed: Vec::new(),
             durable: false,
+            hashes: None,
         }
+    }
+
+    /// This transaction, also recording the SHA-256 of every file it stages, taken of
+    /// the bytes read back and verified ([`Transaction::sha256_of`]).
+    pub fn hashing(self) -> Self {
+        Self {
+            hashes: Some(Vec::new()),
+            ..self
+        }
+    }
+
+    /// The SHA-256 (lowercase hex) of the file staged for `target`, in a
+    /// [`Transaction::hashing`] transaction.
+    pub fn sha256_of(&self, target: &Target) -> Option<&str> {
+        self.hashes
+            .as_ref()?
+            .iter()
+            .find(|(p, _)| *p == target.given)
+            .map(|(_, h)| h.as_str())
     }
 
     /// Takes over the staged files and removals of `other` (committed with these).
     pub fn absorb(&mut self, other: Transaction) {
         self.staged.extend(other.staged);
         self.removed.extend(other.removed);
+        if let (Some(mine), Some(theirs)) = (self.hashes.as_mut(), other.hashes) {
+            mine.extend(theirs);
+        }
     }
 
     /// Whether nothing is staged or removed.
@@ -387,26 +423,32 @@ impl Transaction {
         staged: StagedFile,
         verify: impl FnOnce(&[u8]) -> Result<(), String>,
     ) -> Result<(), Error> {
-        let check = || -> Result<(), Error> {
+        let hashing = self.hashes.is_some();
+        let check = || -> Result<Option<String>, Error> {
             let read = staged.read_back()?;
             verify(&read).map_err(|why| Error::Verification {
                 path: target.given.clone(),
                 why,
-            })
+            })?;
+            Ok(hashing.then(|| sha256_hex(&read)))
         };
-        if self.durable {
+        let hash = if self.durable {
             let (synced, checked) = std::thread::scope(|scope| {
                 let sync = scope.spawn(|| staged.sync());
                 let checked = check();
                 (sync.join().expect("fsync does not panic"), checked)
             });
-            checked?;
+            let hash = checked?;
             synced.map_err(|source| Error::Io {
                 context: format!("writing {}", target.given.display()),
                 source,
             })?;
+            hash
         } else {
-            check()?;
+            check()?
+        };
+        if let (Some(hashes), Some(h)) = (self.hashes.as_mut(), hash) {
+            hashes.push((target.given.clone(), h));
         }
         self.staged.push(staged);
         Ok(())

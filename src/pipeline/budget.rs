@@ -57,6 +57,9 @@ pub const SKY_VIEW_BYTES_PER_TEXEL: u64 = 128;
 pub const TEXTURE_BYTES_PER_TEXEL: u64 = 16;
 /// Bytes per pixel of an environment map.
 pub const ENVIRONMENT_BYTES_PER_PIXEL: u64 = 64;
+/// Bytes per vertex of an `.osgt` scene: the scene and its text (about 190 bytes a
+/// vertex) and the re-parse of its read-back.
+pub const OSGT_BYTES_PER_VERTEX: u64 = 600;
 /// Bytes per pixel of a preview.
 pub const PREVIEW_BYTES_PER_PIXEL: u64 = 16;
 /// Bytes per sample of a procedural terrain.

@@ -1,6 +1,8 @@
 //! 8-bit sRGB PNG images (textures inside `.glb` files, previews): encoding, and the
 //! read-back check of the one write path ([`super::stage`]).
 
+pub mod animated;
+
 use flate2::{Compress, Compression, FlushCompress, Status};
 use image::RgbImage;
 

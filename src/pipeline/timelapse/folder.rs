@@ -4,6 +4,7 @@
 use super::*;
 use crate::export::lock::Folder;
 use crate::export::safe_fs;
+use frame_outputs::FILES_KEY;
 
 /// SHA-256 of `bytes` as lowercase hex.
 pub fn sha256_hex(bytes: &[u8]) -> String {
@@ -64,16 +65,16 @@ pub(super) fn read_in_folder(
 
 /// Whether `bytes` hold a complete dome of this frame: it parses as glTF, its mesh
 /// extras equal `extras` exactly (apart from the `hdr` entry an HDR bake adds and the
-/// [`BIN_HASH_KEY`]), its POSITION count is the mesh's, the SHA-256 of its BIN chunk is
-/// the one it records, and, when an earlier manifest recorded the file's SHA-256
-/// (`recorded`), the file's hash is that one. Needs no bake. Returns the file's
-/// SHA-256 when valid.
+/// [`BIN_HASH_KEY`] and [`FILES_KEY`]), its POSITION count is the mesh's, the SHA-256
+/// of its BIN chunk is the one it records, and, when an earlier manifest recorded the
+/// file's SHA-256 (`recorded`), the file's hash is that one. Needs no bake. Returns the
+/// file's SHA-256 when valid, and what it records of the frame's other files.
 pub(super) fn is_valid_frame(
     bytes: &[u8],
     extras: &serde_json::Map<String, serde_json::Value>,
     vertices: usize,
     recorded: Option<&str>,
-) -> Option<String> {
+) -> Option<(String, Option<serde_json::Value>)> {
     let file_hash = sha256_hex(bytes);
     if recorded.is_some_and(|r| r != file_hash) {
         return None;
@@ -88,6 +89,7 @@ pub(super) fn is_valid_frame(
     o.remove("hdr");
     o.remove("sun_disc");
     let bin_hash = o.remove(BIN_HASH_KEY)?;
+    let files = o.remove(FILES_KEY);
     if bin_hash.as_str() != Some(sha256_hex(bin_chunk(bytes)?).as_str()) {
         return None;
     }
@@ -97,7 +99,7 @@ pub(super) fn is_valid_frame(
         .and_then(|p| p.get(&gltf::Semantic::Positions))
         .map(|a| a.count());
     (found == serde_json::Value::Object(extras.clone()) && count == Some(vertices))
-        .then_some(file_hash)
+        .then_some((file_hash, files))
 }
 
 /// Whether `bytes` are a frame domegen wrote as the manifest recorded it: the file's
@@ -155,6 +157,31 @@ pub(super) struct FolderState {
     pub replacing: Option<(Vec<(String, String)>, u64)>,
 }
 
+/// Every file a manifest lists with its SHA-256: each frame's `.glb` and its other
+/// files.
+fn recorded_files(m: &serde_json::Value) -> impl Iterator<Item = (String, String)> + '_ {
+    let pair = |f: &serde_json::Value| {
+        Some((
+            f["file"].as_str()?.to_string(),
+            f["sha256"].as_str()?.to_string(),
+        ))
+    };
+    m["frames"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .flat_map(move |f| {
+            pair(f).into_iter().chain(
+                f["files"]
+                    .as_array()
+                    .into_iter()
+                    .flatten()
+                    .filter_map(pair)
+                    .collect::<Vec<_>>(),
+            )
+        })
+}
+
 /// The largest frame the manifest `m` describes (from its dome section).
 fn max_frame_of_manifest(m: &serde_json::Value) -> Option<u64> {
     let d = &m["dome"];
@@ -165,12 +192,29 @@ fn max_frame_of_manifest(m: &serde_json::Value) -> Option<u64> {
         .and_then(|t| t.split_once('x'))
         .and_then(|(w, h)| Some(w.parse::<u64>().ok()? * h.parse::<u64>().ok()?))
         .unwrap_or(0);
+    let vertices = (segments + 1).saturating_mul(rings + 1);
+    // Its frames' other files, when it has them (each bounded as FrameOutputs::max_bytes).
+    let o = &m["frame_outputs"];
+    let side = o["preview"]["side"].as_u64().unwrap_or(0);
+    let env = o["environment"]["width"].as_u64().unwrap_or(0)
+        * o["environment"]["height"].as_u64().unwrap_or(0);
+    let osgt = if o["osgt"].as_bool() == Some(true) {
+        vertices.saturating_mul(400)
+    } else {
+        0
+    };
+    let files = side
+        .saturating_mul(side)
+        .saturating_mul(4)
+        .saturating_add(env.saturating_mul(16))
+        .saturating_add(osgt)
+        .saturating_add(1 << 20);
     Some(
-        (segments + 1)
-            .saturating_mul(rings + 1)
+        vertices
             .saturating_mul(160)
             .saturating_add(texels.saturating_mul(20))
-            .saturating_add(16 << 20),
+            .saturating_add(16 << 20)
+            .max(files),
     )
 }
 
@@ -198,24 +242,13 @@ pub(super) fn check_folder(
         let old: Option<serde_json::Value> = serde_json::from_slice(&bytes).ok();
         match old {
             Some(old) if identity(&old) == *new_identity => {
-                for f in old["frames"].as_array().into_iter().flatten() {
-                    if let (Some(file), Some(h)) = (f["file"].as_str(), f["sha256"].as_str()) {
-                        state.recorded.insert(file.to_string(), h.to_string());
-                    }
+                for (file, h) in recorded_files(&old) {
+                    state.recorded.insert(file, h);
                 }
             }
             Some(old) if options.overwrite => {
-                let frames = old["frames"]
-                    .as_array()
-                    .into_iter()
-                    .flatten()
-                    .filter_map(|f| {
-                        Some((
-                            f["file"].as_str()?.to_string(),
-                            f["sha256"].as_str()?.to_string(),
-                        ))
-                    })
-                    .filter(|(name, _)| is_frame_name(name))
+                let frames = recorded_files(&old)
+                    .filter(|(name, _)| is_any_frame_name(name))
                     .collect();
                 let max = max_frame_of_manifest(&old)
                     .unwrap_or(new_max_frame)
@@ -225,7 +258,7 @@ pub(super) fn check_folder(
             None if options.overwrite => state.replacing = Some((Vec::new(), new_max_frame)),
             Some(_) => {
                 return Err(refuse(
-                    "holds manifest.json of a different sequence (other place, times or dome)"
+                    "holds manifest.json of a different sequence (other place, times, dome or per-frame files)"
                         .into(),
                 ))
             }

@@ -45,16 +45,22 @@ use crate::pipeline::assemble::{assemble, Parts};
 use crate::pipeline::dome::{self as generate, DomeSettings};
 use crate::sky::{sun_from_degrees, Model, ModelKind, SkyModel};
 use crate::solar::{self, Observer, UtcDateTime};
+use frame::{FrameResult, Frames};
 use rayon::prelude::*;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 pub mod animate;
 mod folder;
+mod frame;
+mod frame_outputs;
 mod max_error;
+pub mod preview_animation;
 mod sequence;
+mod sweep;
 
 pub use folder::*;
+pub use frame_outputs::{is_any_frame_name, is_frame_file_name, FrameOutputs, FILES_KEY};
 pub use max_error::{
     choose_sequence_mesh, ChosenMesh, FrameAchieved, SequenceMesh, ADDED_PER_PASS, DENSE_SHARE,
     NEIGHBOUR_DEG, SPREAD_DEG,
@@ -83,6 +89,11 @@ pub struct RunOptions {
     pub night: bool,
     /// Replace a different sequence found in the folder, removing its frames.
     pub overwrite: bool,
+    /// The files each frame gets beside its `.glb` (preview, environment map, scene).
+    pub frame_outputs: FrameOutputs,
+    /// Keep every frame's preview chart of this side in the [`Summary`] (for
+    /// [`preview_animation`]); kept frames' charts come from their `.png` or are made again.
+    pub keep_charts: Option<u32>,
 }
 
 /// What happened to one frame.
@@ -128,6 +139,9 @@ pub struct Summary {
     /// Files named like frames that `--overwrite` left in place because they are not
     /// frames of the sequence the folder held.
     pub left: Vec<PathBuf>,
+    /// With [`RunOptions::keep_charts`], each frame's preview chart (frame index and
+    /// chart), for the frames that have a file, in order.
+    pub charts: Vec<(usize, image::RgbImage)>,
 }
 
 impl Summary {
@@ -313,9 +327,6 @@ fn lock_identity(identity: &serde_json::Value, shard: Shard) -> String {
     format!("{}/{}", sha256_hex(text.as_bytes()), shard.parts().1)
 }
 
-/// What rendering one frame gave.
-type Rendered = (FrameStatus, Option<String>, Option<Transaction>);
-
 fn run_with(
     sequence: &Sequence,
     model: &Model,
@@ -337,12 +348,8 @@ fn run_with(
         if let Some(c) = &chosen {
             c.annotate_manifest(&mut m);
         }
-        m
-    };
-    let extras_of = |frame: &FrameTime, sun: &solar::SolarPosition, sky: &dyn SkyModel| {
-        let mut m = frame_extras(sequence, frame, sun, sky, settings);
-        if let Some(c) = &chosen {
-            c.add_frame_extras(&mut m, frame.index);
+        if let (Some(e), Some(o)) = (options.frame_outputs.manifest_entry(), m.as_object_mut()) {
+            o.insert("frame_outputs".into(), e);
         }
         m
     };
@@ -359,117 +366,58 @@ fn run_with(
     let folder = lock.folder();
     // Every name the sequence writes is a regular file or nothing, before any work.
     let manifest_target = stage::check_managed_path(folder, "manifest.json")?;
-    let names: Vec<String> = sequence
-        .frames()
-        .iter()
-        .map(|f| sequence.file_name(f))
-        .collect();
-    let frame_targets = names
-        .iter()
-        .map(|n| stage::check_managed_path(folder, n))
-        .collect::<Result<Vec<_>, _>>()?;
+    let managed = |n: &String| Ok((n.clone(), stage::check_managed_path(folder, n)?));
+    let mut glb = Vec::with_capacity(sequence.frames().len());
+    let mut files = Vec::with_capacity(sequence.frames().len());
+    for f in sequence.frames() {
+        let name = sequence.file_name(f);
+        let others = options.frame_outputs.names(&name);
+        if f.index == 0 {
+            options.frame_outputs.refuse(settings, folder, &name)?;
+        }
+        glb.push(managed(&name)?);
+        files.push(
+            others
+                .iter()
+                .map(managed)
+                .collect::<Result<Vec<_>, Error>>()?,
+        );
+    }
     let mesh = &*mesh_on(settings, chosen);
     let max_frame = max_frame_bytes(settings, mesh.vertex_count());
     let state = check_folder(folder, sequence, &new_identity, options, max_frame)?;
+    let frames = Frames {
+        sequence,
+        model,
+        settings,
+        options,
+        chosen,
+        suns: &suns,
+        folder,
+        mesh,
+        glb,
+        files,
+        max_frame,
+        recorded: &state.recorded,
+        staging: state.replacing.is_some(),
+    };
     // Over a different sequence (--overwrite), an existing file under a frame's name
-    // is replaced only if it is a frame of that sequence as its manifest recorded it.
-    if let Some((old, old_max)) = &state.replacing {
-        for (f, name) in sequence.frames().iter().zip(&names) {
-            if !options.shard.owns(f.index) {
-                continue;
-            }
-            let Some(bytes) = read_in_folder(folder, name, *old_max)? else {
-                continue;
-            };
-            let listed = old.iter().find(|(n, _)| n == name);
-            if !listed.is_some_and(|(_, h)| is_recorded_frame(&bytes, h)) {
-                return Err(Error::OutputPath {
-                    path: folder.shown_at(name),
-                    why: "is not a frame of the sequence this folder holds (its manifest does not list it, or its content differs), so --overwrite does not replace it: move it away, or choose another --out-dir".into(),
-                });
-            }
-        }
+    // is replaced only if it is a file of that sequence as its manifest recorded it.
+    if let Some(replacing) = &state.replacing {
+        sweep::check_replaceable(&frames, replacing)?;
     }
-    let staging = state.replacing.is_some();
-    let recorded = &state.recorded;
-
-    let bar = if options.progress && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-        let owned = sequence
-            .frames()
-            .iter()
-            .filter(|f| options.shard.owns(f.index))
-            .count();
-        let bar = indicatif::ProgressBar::new(owned as u64);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} frames, {per_sec}, eta {eta}",
-            )
-            .expect("static template"),
-        );
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-
-    let render = |frame: &FrameTime| -> Result<Rendered, Error> {
-        let sun = &suns[frame.index];
-        let name = &names[frame.index];
-        let sky: Box<dyn SkyModel> = match sky_or_night(model, sun, options.night)? {
-            Some(sky) => sky,
-            None if model.kind().domain().sun_zenith_max() > std::f64::consts::FRAC_PI_2 => {
-                return Ok((FrameStatus::Night, None, None))
-            }
-            None => return Ok((FrameStatus::BelowHorizon, None, None)),
-        };
-        if !options.shard.owns(frame.index) {
-            return Ok((FrameStatus::Missing, None, None)); // settled by the scan below
-        }
-        let mut extras = extras_of(frame, sun, sky.as_ref());
-        if options.resume && !staging {
-            let old = recorded.get(name).map(String::as_str);
-            if let Some(bytes) = read_in_folder(folder, name, max_frame)? {
-                if let Some(h) = is_valid_frame(&bytes, &extras, mesh.vertex_count(), old) {
-                    bar.inc(1);
-                    return Ok((FrameStatus::Present, Some(h), None));
-                }
-            }
-        }
-        let target = &frame_targets[frame.index];
-        // Verified in memory as it is encoded; the read-back must be those bytes.
-        let bytes = encode_frame(sky.as_ref(), mesh, settings, options, &mut extras, target)?;
-        let content_check = |read: &[u8]| -> Result<(), String> {
-            if read == bytes.as_slice() {
-                Ok(())
-            } else {
-                Err("the frame reads back differently from what was verified".into())
-            }
-        };
-        let mut tx = Transaction::without_sync();
-        tx.stage(target, &bytes, content_check)?;
-        let hash = sha256_hex(&bytes);
-        bar.inc(1);
-        if staging {
-            // Committed with the manifest, so a failed run leaves the old sequence.
-            return Ok((FrameStatus::Written, Some(hash), Some(tx)));
-        }
-        tx.commit()?;
-        Ok((FrameStatus::Written, Some(hash), None))
-    };
-    let rendered: Vec<Rendered> = pool.install(|| {
+    let bar = progress_bar(sequence, options);
+    let mut results: Vec<FrameResult> = pool.install(|| {
         sequence
             .frames()
             .par_iter()
-            .map(render)
+            .map(|f| frames.render(f, &bar))
             .collect::<Result<Vec<_>, Error>>()
     })?;
     bar.finish_and_clear();
-    let mut statuses = Vec::with_capacity(rendered.len());
-    let mut hashes = Vec::with_capacity(rendered.len());
     let mut tx = Transaction::new();
-    for (status, hash, staged) in rendered {
-        statuses.push(status);
-        hashes.push(hash);
-        if let Some(staged) = staged {
+    for r in &mut results {
+        if let Some(staged) = r.staged.take() {
             tx.absorb(staged);
         }
     }
@@ -477,122 +425,87 @@ fn run_with(
     // From here to the manifest's commit, no other shard commits into the folder, so
     // the last shard to finish sees every frame.
     let guard = lock.commit_guard()?;
-    // Frames of other shards: present if a valid file is there already.
-    for ((frame, status), hash) in sequence
-        .frames()
-        .iter()
-        .zip(statuses.iter_mut())
-        .zip(hashes.iter_mut())
-    {
-        if *status != FrameStatus::Missing {
-            continue;
-        }
-        let name = &names[frame.index];
-        let Some(bytes) = read_in_folder(folder, name, max_frame)? else {
-            continue;
-        };
-        let sun = &suns[frame.index];
-        let sky = sky_or_night_always(model, sun)?;
-        let extras = extras_of(frame, sun, sky.as_ref());
-        let old = recorded.get(name).map(String::as_str);
-        if let Some(h) = is_valid_frame(&bytes, &extras, mesh.vertex_count(), old) {
-            *status = FrameStatus::Present;
-            *hash = Some(h);
-        }
-    }
-    // Over a different sequence: its frames that this one does not replace go with
-    // the commit, each only if it is still the file its manifest recorded.
+    frames.settle_other_shards(&mut results)?;
+    let statuses: Vec<FrameStatus> = results.iter().map(|r| r.status).collect();
+    // Over a different sequence: its files that this one does not replace go with the
+    // commit, each only if it is still the file its manifest recorded.
     let mut left = Vec::new();
-    if let Some((old, old_max)) = &state.replacing {
-        let keep: std::collections::HashSet<&String> = names
-            .iter()
-            .zip(&statuses)
-            .filter(|(_, s)| matches!(s, FrameStatus::Written | FrameStatus::Present))
-            .map(|(n, _)| n)
-            .collect();
-        for (name, h) in old {
-            if keep.contains(name) {
-                continue;
-            }
-            match read_in_folder(folder, name, *old_max) {
-                Ok(Some(bytes)) if is_recorded_frame(&bytes, h) => {
-                    tx.remove(stage::check_managed_path(folder, name)?)
-                }
-                Ok(None) => {}
-                _ => left.push(folder.shown_at(name)),
-            }
-        }
-        for e in std::fs::read_dir(folder.base())
-            .into_iter()
-            .flatten()
-            .flatten()
-        {
-            let name = e.file_name().to_string_lossy().into_owned();
-            if is_frame_name(&name) && !keep.contains(&name) && !old.iter().any(|(n, _)| *n == name)
-            {
-                left.push(folder.shown_at(&name));
-            }
-        }
+    if let Some(replacing) = &state.replacing {
+        left = sweep::remove_replaced(&frames, replacing, &results, &mut tx)?;
     }
-
     let mut manifest = manifest_of(&suns, &statuses);
-    if let Some(list) = manifest["frames"].as_array_mut() {
-        for (entry, hash) in list.iter_mut().zip(&hashes) {
-            entry["sha256"] = hash.clone().into();
-        }
-    }
-    let text = serde_json::to_string_pretty(&manifest).expect("JSON values serialise");
-    tx.stage(
-        &manifest_target,
-        text.as_bytes(),
-        |read| match serde_json::from_slice::<serde_json::Value>(read) {
-            Ok(v) if v == manifest => Ok(()),
-            Ok(_) => Err("the manifest reads back differently".into()),
-            Err(e) => Err(format!("the manifest does not parse: {e}")),
-        },
-    )?;
+    add_hashes(&mut manifest, &results, !options.frame_outputs.is_empty());
+    stage_manifest(&mut tx, &manifest_target, &manifest)?;
     tx.commit_holding(&[&guard])?;
     drop(guard);
-    left.sort();
-    left.dedup();
     Ok(Summary {
         statuses,
         elapsed: started.elapsed(),
         manifest: options.out_dir.join("manifest.json"),
         max_error: chosen.map(SequenceMesh::chosen),
         left,
+        charts: results
+            .into_iter()
+            .enumerate()
+            .filter_map(|(i, r)| Some((i, r.chart?)))
+            .collect(),
     })
 }
 
-/// One frame's file: the dome of `sky` on `mesh` with the disc and light `options`
-/// ask for ([`assemble`]), its BIN chunk's SHA-256 recorded in `extras`.
-fn encode_frame(
-    sky: &dyn SkyModel,
-    mesh: &DomeMesh,
-    settings: &DomeSettings,
-    options: &RunOptions,
-    extras: &mut serde_json::Map<String, serde_json::Value>,
-    target: &stage::Target,
-) -> Result<Vec<u8>, Error> {
-    let parts = Parts {
-        sun_light: options.sun_light,
-        sun_disc: options.sun_disc,
-        terrain: None,
+/// The progress bar of this shard's frames (hidden unless asked for and stderr is a
+/// terminal).
+fn progress_bar(sequence: &Sequence, options: &RunOptions) -> indicatif::ProgressBar {
+    if !(options.progress && std::io::IsTerminal::is_terminal(&std::io::stderr())) {
+        return indicatif::ProgressBar::hidden();
+    }
+    let owned = sequence
+        .frames()
+        .iter()
+        .filter(|f| options.shard.owns(f.index))
+        .count();
+    let bar = indicatif::ProgressBar::new(owned as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} frames, {per_sec}, eta {eta}",
+        )
+        .expect("static template"),
+    );
+    bar
+}
+
+/// Each frame's SHA-256 in the manifest, and with per-frame files (`files`) the list of
+/// them with theirs.
+fn add_hashes(manifest: &mut serde_json::Value, results: &[FrameResult], files: bool) {
+    let Some(list) = manifest["frames"].as_array_mut() else {
+        return;
     };
-    let mut dome = assemble(sky, mesh, settings, &parts, std::mem::take(extras))?;
-    // The BIN chunk does not depend on the extras: build it once, hash it, record the
-    // hash in the extras, then pack the file.
-    let mut encoded = glb::encode_parts(&dome.content()).map_err(Error::Encode)?;
-    dome.extras
-        .insert(BIN_HASH_KEY.into(), sha256_hex(encoded.bin()).into());
-    encoded
-        .set_mesh_extras(&dome.extras)
-        .map_err(Error::Encode)?;
-    let bytes = encoded.to_glb().map_err(Error::Encode)?;
-    glb::verify(&bytes, &dome.content()).map_err(|why| Error::Verification {
-        path: target.given.clone(),
-        why,
-    })?;
-    *extras = std::mem::take(&mut dome.extras);
-    Ok(bytes)
+    for (entry, r) in list.iter_mut().zip(results) {
+        entry["sha256"] = r.hash.clone().into();
+        if files {
+            entry["files"] = r
+                .files
+                .iter()
+                .map(|(n, h)| serde_json::json!({ "file": n, "sha256": h }))
+                .collect::<Vec<_>>()
+                .into();
+        }
+    }
+}
+
+/// Stages the manifest with its read-back check.
+fn stage_manifest(
+    tx: &mut Transaction,
+    target: &stage::Target,
+    manifest: &serde_json::Value,
+) -> Result<(), Error> {
+    let text = serde_json::to_string_pretty(manifest).expect("JSON values serialise");
+    tx.stage(
+        target,
+        text.as_bytes(),
+        |read| match serde_json::from_slice::<serde_json::Value>(read) {
+            Ok(v) if v == *manifest => Ok(()),
+            Ok(_) => Err("the manifest reads back differently".into()),
+            Err(e) => Err(format!("the manifest does not parse: {e}")),
+        },
+    )
 }
