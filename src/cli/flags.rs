@@ -406,7 +406,9 @@ pub enum Command {
 
 const TIMELAPSE_HELP: &str = "\
 Frames are out-dir/frame-NNNN.glb (zero-padded, sortable) and out-dir/manifest.json (per
-frame: file, UTC and local time, sun zenith and azimuth in degrees, status). Each frame
+frame: file, UTC and local time, sun zenith and azimuth in degrees, status, SHA-256).
+--preview, --env and --osgt add frame-NNNN.png, .exr or .hdr, and .osgt beside each frame,
+listed with their SHA-256 in the manifest and in the frame's extras. Each frame
 is written to a temporary file, verified and renamed; --resume keeps valid frames;
 --shard K/N renders every N-th frame from frame-(K-1), so N machines can split a
 sequence; a final --resume run over the merged folder writes the complete manifest.";
@@ -470,8 +472,9 @@ pub struct TimelapseFlags {
     #[arg(long, default_value_t = 0, value_name = "N", value_parser = num::<usize>)]
     pub jobs: usize,
 
-    /// Replace a different sequence already in --out-dir: its frames (frame-NNNN.glb,
-    /// only that pattern) that are not part of this sequence are removed.
+    /// Replace a different sequence already in --out-dir: its frames (frame-NNNN.glb
+    /// and their .png, .exr, .hdr and .osgt files, only those patterns) that are not part
+    /// of this sequence are removed, each only if its manifest lists it and it verifies.
     #[arg(long)]
     pub overwrite: bool,
 

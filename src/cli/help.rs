@@ -82,7 +82,13 @@ const TIMELAPSE_HEADINGS: &[(&str, &[&str])] = &[
     ),
     (
         "Animation",
-        &["animate", "animate_rate", "animate_encoding"],
+        &[
+            "animate",
+            "animate_rate",
+            "animate_encoding",
+            "preview_animation",
+            "preview_animation_delay",
+        ],
     ),
 ];
 
