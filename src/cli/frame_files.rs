@@ -74,6 +74,13 @@ pub(super) fn preview_animation(
     if !write_frames {
         return Err(format!("{flag} {} shows the frames of the frame folder, and --animate alone writes none: add --out-dir DIR", path.display()));
     }
+    let (lo, hi) = timelapse::preview_animation::DELAY_RANGE_MS;
+    if !(lo..=hi).contains(&t.preview_animation_delay) {
+        return Err(format!(
+            "--preview-animation-delay {} is outside the allowed range {lo} to {hi} ms: an animated PNG's delay of 0 asks the viewer to go as fast as it can, which is no frame rate",
+            t.preview_animation_delay
+        ));
+    }
     check_extension(flag, path, &["png"])?;
     let mut outputs: Vec<(&str, &std::path::Path)> = vec![(flag, path)];
     outputs.extend(t.animate.as_deref().map(|p| ("--animate", p)));

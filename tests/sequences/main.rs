@@ -5,6 +5,7 @@
 mod common;
 
 mod animate;
+mod frame_files;
 mod max_error;
 mod solar;
 mod timelapse;

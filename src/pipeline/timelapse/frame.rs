@@ -87,11 +87,7 @@ impl Frames<'_> {
     /// The frame's files as they are in the folder, when the `.glb` is this frame
     /// ([`is_valid_frame`]) and every other file is there with the hash it records:
     /// the `.glb`'s SHA-256 and the other files'.
-    pub fn kept(
-        &self,
-        frame: &FrameTime,
-        sky: &dyn SkyModel,
-    ) -> Result<Option<Kept>, Error> {
+    pub fn kept(&self, frame: &FrameTime, sky: &dyn SkyModel) -> Result<Option<Kept>, Error> {
         let (name, _) = &self.glb[frame.index];
         let Some(bytes) = read_in_folder(self.folder, name, self.max_frame)? else {
             return Ok(None);
