@@ -108,32 +108,9 @@ pub(super) fn validate_timelapse(
     if animate.is_some() && !write_frames && t.resume {
         return Err("--resume keeps frames in --out-dir, and --animate alone writes no frames: add --out-dir DIR to write (and resume) the frame folder too".into());
     }
-    // Checked here, created only when the run starts: validation has no side effects.
     let out_dir = t.out_dir;
-    if write_frames && !out_dir.exists() && out_dir.is_symlink() {
-        return Err(format!(
-            "--out-dir {}: is a dangling symlink; point it at a folder, remove it, or give another folder",
-            out_dir.display()
-        ));
-    }
-    if let (true, Some(a)) = (write_frames, &animate) {
-        check_outside_frames("--animate", &a.path, &out_dir)?;
-    }
-    if write_frames && out_dir.exists() && !out_dir.is_dir() {
-        return Err(format!(
-            "--out-dir {}: exists and is not a folder; give a folder for the frames",
-            out_dir.display()
-        ));
-    }
-    if write_frames && !out_dir.exists() {
-        let parent = domegen::export::stage::parent_dir(&out_dir);
-        if !parent.is_dir() {
-            return Err(format!(
-                "--out-dir {}: does not exist, and its parent {} is not a folder to create it in",
-                out_dir.display(),
-                parent.display()
-            ));
-        }
+    if write_frames {
+        check_out_dir(&out_dir, animate.as_ref())?;
     }
     let preview_animation = preview_animation.map(|(a, _)| a);
     Ok(TimelapseArgs {
@@ -160,6 +137,40 @@ pub(super) fn validate_timelapse(
         max_error,
         preview_animation,
     })
+}
+
+/// The frame folder: checked here, created only when the run starts (validation has no
+/// side effects); the animated file never lands on one of its files.
+fn check_out_dir(
+    out_dir: &std::path::Path,
+    animate: Option<&timelapse::animate::AnimateOptions>,
+) -> Result<(), String> {
+    if !out_dir.exists() && out_dir.is_symlink() {
+        return Err(format!(
+            "--out-dir {}: is a dangling symlink; point it at a folder, remove it, or give another folder",
+            out_dir.display()
+        ));
+    }
+    if let Some(a) = animate {
+        check_outside_frames("--animate", &a.path, out_dir)?;
+    }
+    if out_dir.exists() && !out_dir.is_dir() {
+        return Err(format!(
+            "--out-dir {}: exists and is not a folder; give a folder for the frames",
+            out_dir.display()
+        ));
+    }
+    if !out_dir.exists() {
+        let parent = domegen::export::stage::parent_dir(out_dir);
+        if !parent.is_dir() {
+            return Err(format!(
+                "--out-dir {}: does not exist, and its parent {} is not a folder to create it in",
+                out_dir.display(),
+                parent.display()
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The memory estimate of a sequence: the mesh once, one frame per worker with its

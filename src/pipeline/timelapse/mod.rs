@@ -366,23 +366,7 @@ fn run_with(
     let folder = lock.folder();
     // Every name the sequence writes is a regular file or nothing, before any work.
     let manifest_target = stage::check_managed_path(folder, "manifest.json")?;
-    let managed = |n: &String| Ok((n.clone(), stage::check_managed_path(folder, n)?));
-    let mut glb = Vec::with_capacity(sequence.frames().len());
-    let mut files = Vec::with_capacity(sequence.frames().len());
-    for f in sequence.frames() {
-        let name = sequence.file_name(f);
-        let others = options.frame_outputs.names(&name);
-        if f.index == 0 {
-            options.frame_outputs.refuse(settings, folder, &name)?;
-        }
-        glb.push(managed(&name)?);
-        files.push(
-            others
-                .iter()
-                .map(managed)
-                .collect::<Result<Vec<_>, Error>>()?,
-        );
-    }
+    let (glb, files) = frame_targets(folder, sequence, settings, &options.frame_outputs)?;
     let mesh = &*mesh_on(settings, chosen);
     let max_frame = max_frame_bytes(settings, mesh.vertex_count());
     let state = check_folder(folder, sequence, &new_identity, options, max_frame)?;
@@ -450,6 +434,41 @@ fn run_with(
             .filter_map(|(i, r)| Some((i, r.chart?)))
             .collect(),
     })
+}
+
+/// Per frame, its `.glb`'s and its other files' names and targets, each checked a
+/// regular file or nothing ([`stage::check_managed_path`]).
+#[allow(clippy::type_complexity)]
+fn frame_targets(
+    folder: &crate::export::lock::Folder,
+    sequence: &Sequence,
+    settings: &DomeSettings,
+    outputs: &FrameOutputs,
+) -> Result<
+    (
+        Vec<(String, stage::Target)>,
+        Vec<Vec<(String, stage::Target)>>,
+    ),
+    Error,
+> {
+    let managed = |n: &String| Ok((n.clone(), stage::check_managed_path(folder, n)?));
+    let mut glb = Vec::with_capacity(sequence.frames().len());
+    let mut files = Vec::with_capacity(sequence.frames().len());
+    for f in sequence.frames() {
+        let name = sequence.file_name(f);
+        if f.index == 0 {
+            outputs.refuse(settings, folder, &name)?;
+        }
+        glb.push(managed(&name)?);
+        let others = outputs.names(&name);
+        files.push(
+            others
+                .iter()
+                .map(managed)
+                .collect::<Result<Vec<_>, Error>>()?,
+        );
+    }
+    Ok((glb, files))
 }
 
 /// The progress bar of this shard's frames (hidden unless asked for and stderr is a
