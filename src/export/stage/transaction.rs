@@ -5,7 +5,7 @@
 use super::*;
 use crate::error::Error;
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The largest commit journal domegen writes, bytes (a sequence of 100 000 frames).
 pub const JOURNAL_MAX_BYTES: u64 = 64 << 20;
@@ -92,6 +92,15 @@ impl StagedFile {
     }
 }
 
+/// SHA-256 of `bytes` as lowercase hex.
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
 /// The files of one run, staged and verified, committed together.
 #[derive(Debug, Default)]
 pub struct Transaction {
@@ -99,6 +108,9 @@ pub struct Transaction {
     /// Files the commit removes (with a backup until it completes).
     removed: Vec<Target>,
     durable: bool,
+    /// With [`Transaction::hashing`], the SHA-256 (lowercase hex) of each staged file
+    /// as read back and verified, by its given path.
+    hashes: Option<Vec<(PathBuf, String)>>,
 }
 
 impl Transaction {
@@ -108,6 +120,7 @@ impl Transaction {
             staged: Vec::new(),
             removed: Vec::new(),
             durable: true,
+            hashes: None,
         }
     }
 
@@ -117,13 +130,36 @@ impl Transaction {
             staged: Vec::new(),
             removed: Vec::new(),
             durable: false,
+            hashes: None,
         }
+    }
+
+    /// This transaction, also recording the SHA-256 of every file it stages, taken of
+    /// the bytes read back and verified ([`Transaction::sha256_of`]).
+    pub fn hashing(self) -> Self {
+        Self {
+            hashes: Some(Vec::new()),
+            ..self
+        }
+    }
+
+    /// The SHA-256 (lowercase hex) of the file staged for `target`, in a
+    /// [`Transaction::hashing`] transaction.
+    pub fn sha256_of(&self, target: &Target) -> Option<&str> {
+        self.hashes
+            .as_ref()?
+            .iter()
+            .find(|(p, _)| *p == target.given)
+            .map(|(_, h)| h.as_str())
     }
 
     /// Takes over the staged files and removals of `other` (committed with these).
     pub fn absorb(&mut self, other: Transaction) {
         self.staged.extend(other.staged);
         self.removed.extend(other.removed);
+        if let (Some(mine), Some(theirs)) = (self.hashes.as_mut(), other.hashes) {
+            mine.extend(theirs);
+        }
     }
 
     /// Whether nothing is staged or removed.
@@ -169,26 +205,32 @@ impl Transaction {
         staged: StagedFile,
         verify: impl FnOnce(&[u8]) -> Result<(), E>,
     ) -> Result<(), Error> {
-        let check = || -> Result<(), Error> {
+        let hashing = self.hashes.is_some();
+        let check = || -> Result<Option<String>, Error> {
             let read = staged.read_back()?;
             verify(&read).map_err(|why| Error::Verification {
                 path: target.given.clone(),
                 why: why.to_string(),
-            })
+            })?;
+            Ok(hashing.then(|| sha256_hex(&read)))
         };
-        if self.durable {
+        let hash = if self.durable {
             let (synced, checked) = std::thread::scope(|scope| {
                 let sync = scope.spawn(|| staged.sync());
                 let checked = check();
                 (sync.join().expect("fsync does not panic"), checked)
             });
-            checked?;
+            let hash = checked?;
             synced.map_err(|source| Error::Io {
                 context: format!("writing {}", target.given.display()),
                 source,
             })?;
+            hash
         } else {
-            check()?;
+            check()?
+        };
+        if let (Some(hashes), Some(h)) = (self.hashes.as_mut(), hash) {
+            hashes.push((target.given.clone(), h));
         }
         self.staged.push(staged);
         Ok(())
