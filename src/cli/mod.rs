@@ -16,8 +16,10 @@ use domegen::pipeline::timelapse;
 use domegen::sky::{self, Conditions, Model, ModelKind};
 use domegen::solar::{Observer, UtcDateTime};
 use domegen::{Error, Parameter, ParameterError};
+use std::process::ExitCode;
 
 mod flags;
+mod frame_files;
 mod help;
 mod models;
 mod ranges;
@@ -64,6 +66,8 @@ pub struct TimelapseArgs {
     pub started: std::time::Instant,
     /// Building the model's tables (once for the whole sequence).
     pub tables_time: std::time::Duration,
+    /// `--preview-animation`: the frames' preview charts as one animated PNG.
+    pub preview_animation: Option<timelapse::preview_animation::PreviewAnimation>,
 }
 
 /// What to run.
@@ -130,20 +134,47 @@ fn flag(p: Parameter) -> &'static str {
         Parameter::Eye => "--eye",
         Parameter::TerrainVertexCount => "--terrain-samples/--decimate (vertex count)",
         Parameter::View => "--view-heading",
+        Parameter::Texture => "--texture",
+        Parameter::OutDir => "--out-dir",
+        Parameter::Overwrite => "--overwrite",
+        Parameter::Night => "--night",
     }
+}
+
+/// The parameters library messages name inside their text ([`Parameter::mention`]).
+const MENTIONED: [Parameter; 9] = [
+    Parameter::Segments,
+    Parameter::Rings,
+    Parameter::MaxError,
+    Parameter::Texture,
+    Parameter::Decimate,
+    Parameter::OutDir,
+    Parameter::Overwrite,
+    Parameter::Night,
+    Parameter::Step,
+];
+
+/// A library message for the command line: each parameter it names
+/// ([`Parameter::mention`]) replaced by its flag.
+fn flagged(text: &str) -> String {
+    let mut out = text.to_string();
+    for p in MENTIONED {
+        out = out.replace(&p.mention(), flag(p));
+    }
+    out
 }
 
 /// A parameter error phrased for the command line. The value is shown as the library
 /// formatted it: short, with the digits that keep it outside the range
 /// ([`domegen::error::shown_outside`]); rounding it again here could put it back inside.
 pub fn usage(e: &ParameterError) -> String {
-    format!(
+    flagged(&format!(
         "{} {} is outside the allowed range {}: {}",
         flag(e.parameter),
         e.value,
         e.allowed,
         e.why
-    )
+    ))
 }
 
 /// Whether the user typed `id` (rather than clap filling in its default).
@@ -209,7 +240,7 @@ fn output_usage(e: &Error, outputs: &[(&str, &std::path::Path)]) -> String {
                 } else {
                     ": "
                 };
-                format!("{flag} {}{sep}{why}", path.display())
+                flagged(&format!("{flag} {}{sep}{why}", path.display()))
             }
             None => describe(e),
         },
@@ -222,7 +253,7 @@ pub fn describe(e: &Error) -> String {
     match e {
         Error::Parameter(p) => usage(p),
         Error::Terrain(t) => terrain_usage(t),
-        other => other.to_string(),
+        other => flagged(&other.to_string()),
     }
 }
 
@@ -374,23 +405,60 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
                 .into(),
         );
     }
-    // Path kinds, duplicates and inputs first (their messages say more), then
-    // extensions.
-    {
-        let mut outputs: Vec<(&str, &std::path::Path)> = vec![("the output", &raw.output)];
-        outputs.extend(raw.preview.as_deref().map(|p| ("--preview", p)));
-        outputs.extend(raw.env.as_deref().map(|p| ("--env", p)));
-        outputs.extend(raw.osgt.as_deref().map(|p| ("--osgt", p)));
-        let inputs: Vec<(&str, &std::path::Path)> = raw
-            .heightmap
-            .as_deref()
-            .map(|p| ("--heightmap", p))
-            .into_iter()
-            .collect();
-        let paths: Vec<&std::path::Path> = outputs.iter().map(|o| o.1).collect();
-        domegen::export::stage::plan_with_inputs(&paths, &inputs)
-            .map_err(|e| output_usage(&e, &outputs))?;
-    }
+    check_output_paths(&raw)?;
+    refuse_idle_terrain_flags(&raw, m)?;
+    let (theta, phi) = parse_sun(&raw.sun)?;
+    let (model, settings) = dome_settings(&raw.dome, 0.0)?;
+    let sun = sky::sun_from_degrees(theta, phi);
+    model.kind.domain().check_sun(sun).map_err(|e| usage(&e))?;
+    let terrain = terrain_request(&raw, &settings, phi)?;
+    let preview = preview_output(&raw)?;
+    let environment = environment_output(&raw)?;
+    let est = single::estimate(
+        &settings,
+        &model,
+        environment.as_ref(),
+        preview.as_ref(),
+        terrain.as_ref(),
+    );
+    // Every value is checked before the memory estimate, so a refusal names the value.
+    let max_error = raw
+        .dome
+        .max_error
+        .map(domegen::pipeline::max_error::MaxError::new)
+        .transpose()
+        .map_err(|e| usage(&e))?;
+    check_memory(&est, memory_limit(&raw.dome.max_memory)?)?;
+    let t = std::time::Instant::now();
+    let sky = model.build()?.sky(sun).map_err(|e| usage(&e))?;
+    let sky_time = t.elapsed();
+    let run = single_run(raw, preview, environment, terrain);
+    Ok(Job::Single(Box::new(Args {
+        sky,
+        settings,
+        max_error,
+        run,
+        started,
+        sky_time,
+    })))
+}
+
+/// The output paths of one dome: their kinds, duplicates and inputs first (their
+/// messages say more), then their extensions.
+fn check_output_paths(raw: &RawArgs) -> Result<(), String> {
+    let mut outputs: Vec<(&str, &std::path::Path)> = vec![("the output", &raw.output)];
+    outputs.extend(raw.preview.as_deref().map(|p| ("--preview", p)));
+    outputs.extend(raw.env.as_deref().map(|p| ("--env", p)));
+    outputs.extend(raw.osgt.as_deref().map(|p| ("--osgt", p)));
+    let inputs: Vec<(&str, &std::path::Path)> = raw
+        .heightmap
+        .as_deref()
+        .map(|p| ("--heightmap", p))
+        .into_iter()
+        .collect();
+    let paths: Vec<&std::path::Path> = outputs.iter().map(|o| o.1).collect();
+    domegen::export::stage::plan_with_inputs(&paths, &inputs)
+        .map_err(|e| output_usage(&e, &outputs))?;
     check_extension("the output", &raw.output, &["glb"])?;
     if let Some(p) = &raw.preview {
         check_extension("--preview", p, &["png"])?;
@@ -398,6 +466,12 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
     if let Some(p) = &raw.osgt {
         check_extension("--osgt", p, &["osgt"])?;
     }
+    Ok(())
+}
+
+/// Refuses the terrain flags that have no effect: the procedural terrain's with a
+/// heightmap, and any terrain flag without a terrain.
+fn refuse_idle_terrain_flags(raw: &RawArgs, m: &clap::ArgMatches) -> Result<(), String> {
     if raw.heightmap.is_some() && !raw.terrain {
         for (id, name) in [
             ("terrain_seed", "--terrain-seed"),
@@ -417,12 +491,12 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
             id.replace('_', "-")
         ));
     }
-    let (theta, phi) = parse_sun(&raw.sun)?;
-    let (model, settings) = dome_settings(&raw.dome, 0.0)?;
-    let sun = sky::sun_from_degrees(theta, phi);
-    model.kind.domain().check_sun(sun).map_err(|e| usage(&e))?;
-    let terrain = terrain_request(&raw, &settings, phi)?;
-    let preview = raw.preview.map(|path| PreviewOutput {
+    Ok(())
+}
+
+/// The `--preview` output, its size checked.
+fn preview_output(raw: &RawArgs) -> Result<Option<PreviewOutput>, String> {
+    let preview = raw.preview.clone().map(|path| PreviewOutput {
         path,
         side: raw.preview_size,
     });
@@ -440,36 +514,29 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
             return Err("--preview must not be the same file as the .glb output".into());
         }
     }
-    let environment = match raw.env {
-        Some(path) => {
-            let format = EnvironmentFormat::from_path(&path)
-                .ok_or_else(|| format!("--env '{}' must end in .hdr or .exr", path.display()))?;
-            let spec =
-                EnvironmentSpec::new(raw.env_width, raw.dome.ground_albedo, raw.dome.exposure)
-                    .map_err(|e| usage(&e))?;
-            Some(EnvironmentOutput { path, format, spec })
-        }
-        None => None,
+    Ok(preview)
+}
+
+/// The `--env` output: its format from the extension, its spec checked.
+fn environment_output(raw: &RawArgs) -> Result<Option<EnvironmentOutput>, String> {
+    let Some(path) = raw.env.clone() else {
+        return Ok(None);
     };
-    let est = single::estimate(
-        &settings,
-        &model,
-        environment.as_ref(),
-        preview.as_ref(),
-        terrain.as_ref(),
-    );
-    // Every value is checked before the memory estimate, so a refusal names the value.
-    let max_error = raw
-        .dome
-        .max_error
-        .map(domegen::pipeline::max_error::MaxError::new)
-        .transpose()
+    let format = EnvironmentFormat::from_path(&path)
+        .ok_or_else(|| format!("--env '{}' must end in .hdr or .exr", path.display()))?;
+    let spec = EnvironmentSpec::new(raw.env_width, raw.dome.ground_albedo, raw.dome.exposure)
         .map_err(|e| usage(&e))?;
-    check_memory(&est, memory_limit(&raw.dome.max_memory)?)?;
-    let t = std::time::Instant::now();
-    let sky = model.build()?.sky(sun).map_err(|e| usage(&e))?;
-    let sky_time = t.elapsed();
-    // The run: the .glb, then each extra file asked for, in the order they are staged.
+    Ok(Some(EnvironmentOutput { path, format, spec }))
+}
+
+/// The run of one dome: the .glb, then each extra file asked for, in the order they
+/// are staged, and the parts the dome holds.
+fn single_run(
+    raw: RawArgs,
+    preview: Option<PreviewOutput>,
+    environment: Option<EnvironmentOutput>,
+    terrain: Option<TerrainRequest>,
+) -> Run {
     let mut outputs: Vec<Box<dyn Output>> = vec![Box::new(GlbOutput::new(raw.output))];
     outputs.extend(preview.map(|p| Box::new(p) as Box<dyn Output>));
     outputs.extend(environment.map(|e| Box::new(e) as Box<dyn Output>));
@@ -477,22 +544,14 @@ fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String> {
         raw.osgt
             .map(|path| Box::new(OsgtOutput { path }) as Box<dyn Output>),
     );
-    let run = Run {
+    Run {
         outputs,
         parts: Parts {
             terrain,
             sun_light: raw.dome.sun_light,
             sun_disc: raw.dome.sun_disc,
         },
-    };
-    Ok(Job::Single(Box::new(Args {
-        sky,
-        settings,
-        max_error,
-        run,
-        started,
-        sky_time,
-    })))
+    }
 }
 
 /// Parses and validates the process's arguments (and `DOMEGEN_SIMD`).
@@ -565,4 +624,38 @@ fn man_page(command: Option<&str>) -> Result<String, String> {
         .render(&mut out)
         .map_err(|e| format!("writing the manual page: {e}"))?;
     Ok(String::from_utf8_lossy(&out).into_owned())
+}
+
+/// The `domegen` command: parses the process's arguments, runs the job, prints its
+/// line or its error, and returns the exit code (2 = usage, 1 = failure).
+pub(crate) fn main() -> ExitCode {
+    // Ctrl-C, SIGTERM and SIGHUP remove the run's temporary files and locks.
+    if let Err(e) = crate::export::interrupt::install() {
+        eprintln!("warning: cannot handle signals ({e}); an interrupted run may leave temporary files for the next run to sweep");
+    }
+    let job = match parse() {
+        Ok(job) => job,
+        Err(Exit::Clap(e)) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+        Err(Exit::Usage(msg)) => {
+            eprintln!("error: {}", flagged(&msg));
+            return ExitCode::from(2);
+        }
+    };
+    match run(&job) {
+        Ok(line) => {
+            println!("{line}");
+            ExitCode::SUCCESS
+        }
+        Err(e) if e.is_usage() => {
+            eprintln!("error: {}", describe(&e));
+            ExitCode::from(2)
+        }
+        Err(e) => {
+            eprintln!("error: {}", describe(&e));
+            ExitCode::from(1)
+        }
+    }
 }
