@@ -6,7 +6,7 @@ radiative transfer in multiple scattering and emitting layered media", Appl. Opt
 in cdisort 2.1.3 through its Python binding nanodisort (PyPI), for the atmosphere of
 src/sky/physical/ rebuilt here from its constants.
 
-The atmosphere (src/sky/physical/atmosphere.rs and spectrum.rs): a shell 6360-6420 km; air
+The atmosphere (src/sky/physical/atmosphere.rs and spectrum.rs): a shell 6360-6460 km; air
 with an 8 km exponential profile and the Rayleigh coefficient of Bucholtz 1995 with Peck &
 Reeder's refractive index (physical_reference.rayleigh_per_m); aerosols with a 1.2 km profile,
 vertical optical depth (0.04608 T - 0.04586) lambda_um^-1.3, single-scattering albedo 0.9 and
@@ -26,7 +26,7 @@ mass 11.5 against 10.3 on the shell) its radiances are not those of domegen's sh
 - SS_shell: single scattering on the curved view ray of the shell, marched here (1200 nodes
   t = L u^2, trapezoids; the sun's columns by Gauss-Legendre from physical_reference.columns,
   its disc cut by the horizon from physical_reference.sun_transmittance);
-- U_disort: DISORT's radiance, 50 layers (levels at 60 km (i/50)^2), 32 streams, 64 Legendre
+- U_disort: DISORT's radiance, 50 layers (levels at 100 km (i/50)^2, the top), 32 streams, 64 Legendre
   moments of each layer's Rayleigh + Cornette-Shanks mixture, delta-M with the Nakajima-Tanaka
   intensity correction (cdisort's intensity_correction with old_intensity_correction: TMS and
   IMS from the 64 moments), pseudo-spherical beam (spher, radius 6360 km);
@@ -82,8 +82,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 OUT = os.path.join(ROOT, "tests", "data", "disort_physical.json")
 
-R_BOTTOM_KM = 6360.0
-TOP_M = 60_000.0
+R_BOTTOM_KM = ref.R_BOTTOM / 1000.0
+TOP_M = ref.R_TOP - ref.R_BOTTOM
 NLYR, NSTR, NMOM = 50, 32, 64
 EPS = 1e-6
 WL = ref.WAVELENGTHS_NM
@@ -477,7 +477,7 @@ def main(argv):
         "provenance": "domegen's physical atmosphere (src/sky/physical/) rebuilt from its constants; "
                       "solar and CMF tables parsed from src/sky/physical/spectrum.rs and src/colour/cie1931.rs",
         "solver": "cdisort 2.1.3 (Stamnes et al. 1988) via nanodisort " + nd.__version__,
-        "settings": {"layers": NLYR, "layer_levels": "60 km (i/50)^2", "streams": NSTR, "legendre_moments": NMOM,
+        "settings": {"layers": NLYR, "layer_levels": f"{TOP_M / 1000:g} km (i/50)^2", "streams": NSTR, "legendre_moments": NMOM,
                      "delta_m": True, "intensity_correction": "Nakajima-Tanaka (old_intensity_correction)",
                      "beam": "pseudo-spherical, radius 6360 km", "wavelength_cells": 48,
                      "single_scattering": "marched on the shell's curved view rays (1200 nodes)",
