@@ -213,35 +213,7 @@ pub fn write_animation(
     let _lock = crate::export::lock::acquire_all(&[stage::parent_dir(&target.resolved)])?;
     let frames = keyframe_frames(sequence, model.kind(), options.night)?;
     let mesh = &*super::mesh_on(settings, chosen);
-    let pool = super::pool(options.threads)?;
-    let suns: Vec<solar::SolarPosition> = frames
-        .iter()
-        .map(|&i| sequence.sun_at(&sequence.frames()[i]))
-        .collect();
-    let keys: Vec<Keyframe> = pool.install(|| {
-        suns.par_iter()
-            .enumerate()
-            .map(|(k, sun)| -> Result<Keyframe, Error> {
-                let sky = sky_or_night(model, sun, options.night)?
-                    .expect("keyframe_frames keeps only frames with a sky");
-                let parts = Parts {
-                    sun_light: options.sun_light,
-                    ..Parts::default()
-                };
-                let Assembled { baked, light, .. } =
-                    assemble(sky.as_ref(), mesh, settings, &parts, serde_json::Map::new())?;
-                let direction = sky.sun().direction();
-                let sky_name = sky.name();
-                Ok(Keyframe {
-                    sky: (k == 0).then_some(sky),
-                    colours: baked.colours.expect("no texture, so vertex colours"),
-                    light,
-                    direction,
-                    sky_name,
-                })
-            })
-            .collect::<Result<Vec<_>, Error>>()
-    })?;
+    let (suns, keys) = bake_keyframes(sequence, model, settings, options, mesh, &frames)?;
 
     let first = &sequence.frames()[frames[0]];
     let times: Vec<f64> = frames
@@ -258,76 +230,15 @@ pub fn write_animation(
     if let Some(c) = chosen {
         c.add_frame_extras(&mut extras, frames[0]);
     }
-    let keyframe_list: Vec<serde_json::Value> = frames
-        .iter()
-        .zip(&times)
-        .zip(&suns)
-        .zip(&keys)
-        .map(|(((&i, t), sun), key)| {
-            let f = &sequence.frames()[i];
-            let mut entry = serde_json::json!({
-                "frame": i,
-                "time_s": t,
-                "time_utc": f.utc.to_iso8601(),
-                "time_local": f.local,
-                "sun_zenith_deg": sun.zenith_deg,
-                "sun_azimuth_deg": sun.azimuth_deg,
-                "sky": key.sky_name,
-            });
-            if let Some(c) = chosen {
-                c.add_achieved(&mut entry, i);
-            }
-            entry
-        })
-        .collect();
     let gaps = gaps(&frames);
-    let mut animation = serde_json::json!({
-            "name": animated::ANIMATION_NAME,
-            "rate_s_per_hour": options.rate_s_per_hour,
-            "start_time_utc": first.utc.to_iso8601(),
-            "start_time_local": first.local,
-            "time_axis": "local time = start_time_local + t x 3600 / rate_s_per_hour seconds; keyframe k plays at time_s",
-            "interpolation": "LINEAR morph weights: between two keyframes the colours are their linear blend",
-            "morph_encoding": options.morph_encoding.name(),
-            "morph_max_error": options.morph_encoding.max_error(),
-            "night_filled": options.night,
-            "gaps": gaps.iter().map(|(a, b)| serde_json::json!([a, b])).collect::<Vec<_>>(),
-            "keyframes": keyframe_list,
-    });
-    if let Some(c) = chosen {
-        animation["max_error"] = c.block().into();
-    }
+    let animation = animation_extras(
+        sequence, &frames, &times, &suns, &keys, &gaps, options, chosen,
+    );
     extras.insert("animation".into(), animation);
 
     let (light_extras, light) = if options.sun_light {
-        let first_light = keys[0].light.as_ref();
-        let mut e = first_light.map(|l| l.extras.clone()).unwrap_or_default();
-        if first_light.is_none() {
-            e.insert("illuminance_lux".into(), 0.0.into());
-            e.insert("below_horizon".into(), true.into());
-        }
-        let per_key: Vec<serde_json::Value> = keys
-            .iter()
-            .zip(&times)
-            .map(|(k, t)| {
-                let horizontal = k
-                    .light
-                    .as_ref()
-                    .and_then(|l| l.extras.get("horizontal_illuminance_lux").cloned());
-                serde_json::json!({
-                    "time_s": t,
-                    "illuminance_lux": k.light.as_ref().map_or(0.0, |l| l.illuminance_lux),
-                    "colour": k.light.as_ref().map_or([1.0; 3], |l| l.colour),
-                    "sky_horizontal_illuminance_lux": horizontal,
-                })
-            })
-            .collect();
-        e.insert("keyframes".into(), per_key.into());
-        e.insert(
-            "animated".into(),
-            "animation day: the node's rotation (core glTF), and the light's intensity and colour (KHR_animation_pointer, read by clients that support it); the same values per keyframe are listed here".into(),
-        );
-        (Some(e), first_light.cloned())
+        let (e, l) = light_extras(&keys, &times);
+        (Some(e), l)
     } else {
         (None, None)
     };
@@ -389,4 +300,140 @@ pub fn write_animation(
         bytes_per_keyframe,
         elapsed: started.elapsed(),
     })
+}
+
+/// Bakes every keyframe's vertex colours and sun light on `threads` workers: the suns of
+/// the keyframe frames, and the keyframes (the first keeps its sky).
+fn bake_keyframes(
+    sequence: &Sequence,
+    model: &Model,
+    settings: &DomeSettings,
+    options: &AnimateOptions,
+    mesh: &crate::geometry::dome::DomeMesh,
+    frames: &[usize],
+) -> Result<(Vec<solar::SolarPosition>, Vec<Keyframe>), Error> {
+    let pool = super::pool(options.threads)?;
+    let suns: Vec<solar::SolarPosition> = frames
+        .iter()
+        .map(|&i| sequence.sun_at(&sequence.frames()[i]))
+        .collect();
+    let keys: Vec<Keyframe> = pool.install(|| {
+        suns.par_iter()
+            .enumerate()
+            .map(|(k, sun)| -> Result<Keyframe, Error> {
+                let sky = sky_or_night(model, sun, options.night)?
+                    .expect("keyframe_frames keeps only frames with a sky");
+                let parts = Parts {
+                    sun_light: options.sun_light,
+                    ..Parts::default()
+                };
+                let Assembled { baked, light, .. } =
+                    assemble(sky.as_ref(), mesh, settings, &parts, serde_json::Map::new())?;
+                let direction = sky.sun().direction();
+                let sky_name = sky.name();
+                Ok(Keyframe {
+                    sky: (k == 0).then_some(sky),
+                    colours: baked.colours.expect("no texture, so vertex colours"),
+                    light,
+                    direction,
+                    sky_name,
+                })
+            })
+            .collect::<Result<Vec<_>, Error>>()
+    })?;
+    Ok((suns, keys))
+}
+
+/// The file's `animation` extras: the time axis, the encoding, the gaps and each
+/// keyframe's frame, times, sun and sky (and its ΔE00 with `--max-error`).
+#[allow(clippy::too_many_arguments)]
+fn animation_extras(
+    sequence: &Sequence,
+    frames: &[usize],
+    times: &[f64],
+    suns: &[solar::SolarPosition],
+    keys: &[Keyframe],
+    gaps: &[(usize, usize)],
+    options: &AnimateOptions,
+    chosen: Option<&SequenceMesh>,
+) -> serde_json::Value {
+    let first = &sequence.frames()[frames[0]];
+    let keyframe_list: Vec<serde_json::Value> = frames
+        .iter()
+        .zip(times)
+        .zip(suns)
+        .zip(keys)
+        .map(|(((&i, t), sun), key)| {
+            let f = &sequence.frames()[i];
+            let mut entry = serde_json::json!({
+                "frame": i,
+                "time_s": t,
+                "time_utc": f.utc.to_iso8601(),
+                "time_local": f.local,
+                "sun_zenith_deg": sun.zenith_deg,
+                "sun_azimuth_deg": sun.azimuth_deg,
+                "sky": key.sky_name,
+            });
+            if let Some(c) = chosen {
+                c.add_achieved(&mut entry, i);
+            }
+            entry
+        })
+        .collect();
+    let mut animation = serde_json::json!({
+            "name": animated::ANIMATION_NAME,
+            "rate_s_per_hour": options.rate_s_per_hour,
+            "start_time_utc": first.utc.to_iso8601(),
+            "start_time_local": first.local,
+            "time_axis": "local time = start_time_local + t x 3600 / rate_s_per_hour seconds; keyframe k plays at time_s",
+            "interpolation": "LINEAR morph weights: between two keyframes the colours are their linear blend",
+            "morph_encoding": options.morph_encoding.name(),
+            "morph_max_error": options.morph_encoding.max_error(),
+            "night_filled": options.night,
+            "gaps": gaps.iter().map(|(a, b)| serde_json::json!([a, b])).collect::<Vec<_>>(),
+            "keyframes": keyframe_list,
+    });
+    if let Some(c) = chosen {
+        animation["max_error"] = c.block().into();
+    }
+    animation
+}
+
+/// The sun light's extras (its first keyframe's, and every keyframe's intensity and
+/// colour) and the first keyframe's light, `None` when the sun starts below the horizon.
+fn light_extras(
+    keys: &[Keyframe],
+    times: &[f64],
+) -> (
+    serde_json::Map<String, serde_json::Value>,
+    Option<SunLightNode>,
+) {
+    let first_light = keys[0].light.as_ref();
+    let mut e = first_light.map(|l| l.extras.clone()).unwrap_or_default();
+    if first_light.is_none() {
+        e.insert("illuminance_lux".into(), 0.0.into());
+        e.insert("below_horizon".into(), true.into());
+    }
+    let per_key: Vec<serde_json::Value> = keys
+        .iter()
+        .zip(times)
+        .map(|(k, t)| {
+            let horizontal = k
+                .light
+                .as_ref()
+                .and_then(|l| l.extras.get("horizontal_illuminance_lux").cloned());
+            serde_json::json!({
+                "time_s": t,
+                "illuminance_lux": k.light.as_ref().map_or(0.0, |l| l.illuminance_lux),
+                "colour": k.light.as_ref().map_or([1.0; 3], |l| l.colour),
+                "sky_horizontal_illuminance_lux": horizontal,
+            })
+        })
+        .collect();
+    e.insert("keyframes".into(), per_key.into());
+    e.insert(
+            "animated".into(),
+            "animation day: the node's rotation (core glTF), and the light's intensity and colour (KHR_animation_pointer, read by clients that support it); the same values per keyframe are listed here".into(),
+        );
+    (e, first_light.cloned())
 }
