@@ -66,6 +66,7 @@ pub use colour::Tonemap;
 pub use error::{Error, Parameter, ParameterError};
 pub use geometry::dome::DomeSpec;
 pub use pipeline::assemble::Parts;
+pub use pipeline::budget::Estimate;
 pub use pipeline::dome::{write, Report, Timings};
 pub use pipeline::outputs::{EnvironmentOutput, GlbOutput, OsgtOutput, Output, PreviewOutput, Run};
 pub use pipeline::settings::DomeSettings;

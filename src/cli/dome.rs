@@ -38,13 +38,6 @@ pub(super) fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String
     let terrain = terrain_request(&raw, &settings, phi)?;
     let preview = preview_output(&raw)?;
     let environment = environment_output(&raw)?;
-    let est = single::estimate(
-        &settings,
-        &model,
-        environment.as_ref(),
-        preview.as_ref(),
-        terrain.as_ref(),
-    );
     // Every value is checked before the memory estimate, so a refusal names the value.
     let max_error = raw
         .dome
@@ -52,11 +45,13 @@ pub(super) fn validate(raw: RawArgs, m: &clap::ArgMatches) -> Result<Job, String
         .map(domegen::pipeline::max_error::MaxError::new)
         .transpose()
         .map_err(|e| usage(&e))?;
-    check_memory(&est, memory_limit(&raw.dome.max_memory)?)?;
+    let limit = memory_limit(&raw.dome.max_memory)?;
+    let run = single_run(raw, preview, environment, terrain);
+    let est = run.estimate(&settings, model.kind, &model.conditions);
+    check_memory(&est, limit)?;
     let t = std::time::Instant::now();
     let sky = model.build()?.sky(sun).map_err(|e| usage(&e))?;
     let sky_time = t.elapsed();
-    let run = single_run(raw, preview, environment, terrain);
     Ok(Job::Single(Box::new(Args {
         sky,
         settings,

@@ -1,8 +1,7 @@
 //! The time-lapse's per-frame files (`--preview`, `--env`, `--osgt`) and
-//! `--preview-animation`: their flags validated, and their share of the memory estimate.
+//! `--preview-animation`: their flags validated.
 
 use super::*;
-use domegen::pipeline::budget::{self as b, Estimate};
 use timelapse::preview_animation::PreviewAnimation;
 use timelapse::FrameOutputs;
 
@@ -103,45 +102,4 @@ pub(super) fn preview_animation(
         },
         frames,
     )))
-}
-
-/// The per-worker memory of a frame's other files, and the animation's kept charts.
-pub(super) fn add_estimate(
-    est: &mut Estimate,
-    workers: u64,
-    vertices: u64,
-    outputs: &FrameOutputs,
-    animation: Option<&(PreviewAnimation, u64)>,
-) {
-    let mut per_frame = 0u64;
-    let mut what = Vec::new();
-    if let Some(side) = outputs.preview {
-        per_frame += side as u64 * side as u64 * b::PREVIEW_BYTES_PER_PIXEL;
-        what.push(format!("preview {side}x{side}"));
-    }
-    if let Some((_, spec)) = outputs.environment {
-        let (w, h) = (spec.width() as u64, spec.height() as u64);
-        per_frame += w * h * b::ENVIRONMENT_BYTES_PER_PIXEL;
-        what.push(format!("environment map {w}x{h}"));
-    }
-    if outputs.osgt {
-        per_frame += vertices * b::OSGT_BYTES_PER_VERTEX;
-        what.push("scene".into());
-    }
-    if let Some((a, _)) = animation {
-        per_frame += a.side as u64 * a.side as u64 * b::PREVIEW_BYTES_PER_PIXEL;
-        what.push(format!("chart {0}x{0}", a.side));
-    }
-    if per_frame > 0 {
-        est.add(
-            format!("{workers} workers x one frame's {}", what.join(", ")),
-            workers.saturating_mul(per_frame),
-        );
-    }
-    if let Some((a, frames)) = animation {
-        est.add(
-            format!("preview animation {frames} frames x {0}x{0}", a.side),
-            a.memory_bytes(*frames),
-        );
-    }
 }

@@ -298,20 +298,6 @@ impl ModelPlan {
     fn build(self) -> Result<Model, String> {
         Model::new(self.kind, self.conditions).map_err(|e| usage(&e))
     }
-
-    /// Adds the physical model's tables to `est`, with `skies` sky-view tables held at
-    /// once (`skies_are` says whose); nothing for the other models.
-    fn add_tables(
-        &self,
-        est: &mut domegen::pipeline::budget::Estimate,
-        skies: u64,
-        skies_are: &str,
-    ) {
-        if self.kind == ModelKind::Physical {
-            let c = &self.conditions;
-            est.add_physical_tables(c.knobs.unwrap_or(c.quality.knobs()), skies, skies_are);
-        }
-    }
 }
 
 /// `default_altitude_m`: the observer's altitude when `--altitude` is not given (0 for

@@ -96,13 +96,16 @@ pub(super) fn validate_timelapse(
     let preview_animation =
         frame_files::preview_animation(&t, &sequence, model.kind, write_frames)?;
     let workers = if t.jobs == 0 { parallelism } else { t.jobs } as u64;
-    let est = estimate(
-        &model,
+    let est = timelapse::estimate(
+        model.kind,
+        &model.conditions,
         &settings,
         workers,
-        animate.as_ref(),
+        animate
+            .as_ref()
+            .map(|(a, keyframes)| (a.morph_encoding, *keyframes)),
         &frame_outputs,
-        preview_animation.as_ref(),
+        preview_animation.as_ref().map(|(a, frames)| (a, *frames)),
     );
     check_memory(&est, memory_limit(&t.dome.max_memory)?)?;
     let animate = animate.map(|(a, _)| a);
@@ -175,58 +178,6 @@ fn check_out_dir(
         }
     }
     Ok(())
-}
-
-/// The memory estimate of a sequence: the mesh once, one frame per worker with its
-/// other files, the animated file and the preview animation, and the model's tables.
-fn estimate(
-    model: &ModelPlan,
-    settings: &DomeSettings,
-    workers: u64,
-    animate: Option<&(timelapse::animate::AnimateOptions, usize)>,
-    frame_outputs: &timelapse::FrameOutputs,
-    preview_animation: Option<&(timelapse::preview_animation::PreviewAnimation, u64)>,
-) -> domegen::pipeline::budget::Estimate {
-    let mut est = domegen::pipeline::budget::Estimate::default();
-    {
-        use domegen::pipeline::budget as b;
-        let v = settings.dome.vertex_count();
-        est.add(format!("mesh {v} vertices"), v * b::MESH_BYTES_PER_VERTEX);
-        let texels = settings
-            .texture
-            .map_or(0, |t| t.width() as u64 * t.height() as u64);
-        est.add(
-            format!("{workers} workers x one frame"),
-            workers.saturating_mul(
-                v * b::FRAME_BYTES_PER_VERTEX + texels * b::TEXTURE_BYTES_PER_TEXEL,
-            ),
-        );
-        if let Some((a, keyframes)) = animate {
-            use domegen::export::glb::animated::MorphEncoding;
-            let per_keyframe = match a.morph_encoding {
-                MorphEncoding::Float => b::KEYFRAME_FLOAT_BYTES_PER_VERTEX,
-                MorphEncoding::Snorm16 => b::KEYFRAME_SNORM16_BYTES_PER_VERTEX,
-            };
-            est.add(
-                format!(
-                    "animated file {keyframes} keyframes x {v} vertices ({})",
-                    a.morph_encoding.name()
-                ),
-                (*keyframes as u64)
-                    .saturating_mul(v)
-                    .saturating_mul(per_keyframe)
-                    .saturating_add(v * b::DOME_BYTES_PER_VERTEX),
-            );
-        }
-        // A sky per worker in flight, and the animated file's first keyframe keeps its own.
-        let skies_are = match animate {
-            Some(_) => format!("({workers} workers + 1 kept keyframe) x "),
-            None => format!("{workers} workers x "),
-        };
-        model.add_tables(&mut est, workers + animate.is_some() as u64, &skies_are);
-        frame_files::add_estimate(&mut est, workers, v, frame_outputs, preview_animation);
-    }
-    est
 }
 
 /// Refuses an output (`flag`: `--animate`, `--preview-animation`) that would land on a

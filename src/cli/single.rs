@@ -1,54 +1,9 @@
-//! One dome: its memory pre-flight, its run and the one output line.
+//! One dome: its run and the one output line.
 
-use super::{Args, ModelPlan};
-use domegen::geometry::terrain::{TerrainError, TerrainSource};
-use domegen::pipeline::budget::Estimate;
-use domegen::pipeline::dome::{DomeSettings, TerrainRequest};
-use domegen::pipeline::outputs::{EnvironmentOutput, PreviewOutput, Run};
+use super::Args;
+use domegen::geometry::terrain::TerrainError;
+use domegen::pipeline::outputs::Run;
 use domegen::{Error, Parameter, ParameterError};
-
-/// The memory estimate of one dome and the extra outputs asked for.
-pub(super) fn estimate(
-    settings: &DomeSettings,
-    model: &ModelPlan,
-    environment: Option<&EnvironmentOutput>,
-    preview: Option<&PreviewOutput>,
-    terrain: Option<&TerrainRequest>,
-) -> Estimate {
-    let mut est = Estimate::default();
-    use domegen::pipeline::budget as b;
-    let v = settings.dome.vertex_count();
-    est.add(format!("dome {v} vertices"), v * b::DOME_BYTES_PER_VERTEX);
-    if let Some(t) = settings.texture {
-        let n = t.width() as u64 * t.height() as u64;
-        est.add(
-            format!("texture {}x{}", t.width(), t.height()),
-            n * b::TEXTURE_BYTES_PER_TEXEL,
-        );
-    }
-    if let Some(e) = environment {
-        let n = e.spec.width() as u64 * e.spec.height() as u64;
-        est.add(
-            format!("environment map {}x{}", e.spec.width(), e.spec.height()),
-            n * b::ENVIRONMENT_BYTES_PER_PIXEL,
-        );
-    }
-    if let Some(p) = preview {
-        est.add(
-            format!("preview {0}x{0}", p.side),
-            p.side as u64 * p.side as u64 * b::PREVIEW_BYTES_PER_PIXEL,
-        );
-    }
-    if let Some(TerrainSource::Procedural { samples, .. }) = terrain.map(|t| t.spec.source()) {
-        let n = *samples as u64 * *samples as u64;
-        est.add(
-            format!("terrain {samples}x{samples}"),
-            n * b::TERRAIN_BYTES_PER_SAMPLE,
-        );
-    }
-    model.add_tables(&mut est, 1, "");
-    est
-}
 
 /// Writes one dome and its extra outputs; returns the one output line.
 pub(super) fn run_single(args: &Args) -> Result<String, Error> {

@@ -104,6 +104,22 @@ impl Estimate {
         );
     }
 
+    /// Adds the tables of the model `kind` builds under `conditions` (the physical
+    /// model's, with `skies` sky-view tables held at once, described as `skies_are`);
+    /// nothing for the fits.
+    pub fn add_model_tables(
+        &mut self,
+        kind: crate::sky::ModelKind,
+        conditions: &crate::sky::Conditions,
+        skies: u64,
+        skies_are: &str,
+    ) {
+        if kind == crate::sky::ModelKind::Physical {
+            let knobs = conditions.knobs.unwrap_or(conditions.quality.knobs());
+            self.add_physical_tables(knobs, skies, skies_are);
+        }
+    }
+
     /// The total, bytes (with [`BASE_BYTES`]).
     pub fn total(&self) -> u64 {
         self.parts

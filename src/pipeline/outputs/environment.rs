@@ -7,6 +7,8 @@ use crate::error::Error;
 use crate::export::environment::{encode_environment, verify_environment, EnvironmentFormat};
 use crate::export::stage::{Target, Transaction};
 use crate::pipeline::assemble::Assembled;
+use crate::pipeline::budget::{self, Estimate};
+use crate::pipeline::settings::DomeSettings;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -27,6 +29,13 @@ impl Output for EnvironmentOutput {
     }
     fn path(&self) -> &Path {
         &self.path
+    }
+    fn add_estimate(&self, _settings: &DomeSettings, est: &mut Estimate) {
+        let (w, h) = (self.spec.width() as u64, self.spec.height() as u64);
+        est.add(
+            format!("environment map {w}x{h}"),
+            w * h * budget::ENVIRONMENT_BYTES_PER_PIXEL,
+        );
     }
     fn stage(
         &self,

@@ -18,6 +18,7 @@ pub use osgt::OsgtOutput;
 pub use preview::PreviewOutput;
 
 use super::assemble::{Assembled, Parts};
+use super::budget::{self, Estimate};
 use super::settings::DomeSettings;
 use crate::error::Error;
 use crate::export::stage::{self, Target, Transaction};
@@ -46,6 +47,9 @@ pub trait Output: sealed::Sealed + std::fmt::Debug + Send + Sync {
     fn is_dome(&self) -> bool {
         false
     }
+    /// Adds what making and verifying this output holds in memory beyond the dome
+    /// itself to `est` (nothing by default).
+    fn add_estimate(&self, _settings: &DomeSettings, _est: &mut Estimate) {}
     /// Refuses what this output cannot carry with these settings and parts.
     fn refuse(&self, _settings: &DomeSettings, _parts: &Parts) -> Result<(), Error> {
         Ok(())
@@ -80,6 +84,45 @@ pub struct Run {
 }
 
 impl Run {
+    /// The peak memory this run is estimated to take for a dome with `settings` of the
+    /// model `kind` under `conditions` (the physical model's tables with one sky-view
+    /// table): its mesh and texture, each output, the terrain and the model's tables.
+    /// Compare its [`Estimate::total`] with what the machine has before any work.
+    pub fn estimate(
+        &self,
+        settings: &DomeSettings,
+        kind: crate::sky::ModelKind,
+        conditions: &crate::sky::Conditions,
+    ) -> Estimate {
+        let mut est = Estimate::default();
+        let v = settings.dome.vertex_count();
+        est.add(
+            format!("dome {v} vertices"),
+            v * budget::DOME_BYTES_PER_VERTEX,
+        );
+        if let Some(t) = settings.texture {
+            let n = t.width() as u64 * t.height() as u64;
+            est.add(
+                format!("texture {}x{}", t.width(), t.height()),
+                n * budget::TEXTURE_BYTES_PER_TEXEL,
+            );
+        }
+        for output in &self.outputs {
+            output.add_estimate(settings, &mut est);
+        }
+        if let Some(crate::geometry::terrain::TerrainSource::Procedural { samples, .. }) =
+            self.parts.terrain.as_ref().map(|t| t.spec.source())
+        {
+            let n = *samples as u64 * *samples as u64;
+            est.add(
+                format!("terrain {samples}x{samples}"),
+                n * budget::TERRAIN_BYTES_PER_SAMPLE,
+            );
+        }
+        est.add_model_tables(kind, conditions, 1, "");
+        est
+    }
+
     /// The run that writes the dome's `.glb` at `path` alone.
     pub fn dome(path: impl Into<std::path::PathBuf>) -> Self {
         Self::default().with(GlbOutput::new(path))

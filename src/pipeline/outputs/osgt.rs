@@ -4,6 +4,7 @@ use super::{encode_error, Output, Staged};
 use crate::error::Error;
 use crate::export::stage::{Target, Transaction};
 use crate::pipeline::assemble::{Assembled, Parts};
+use crate::pipeline::budget::{self, Estimate};
 use crate::pipeline::settings::DomeSettings;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -21,6 +22,10 @@ impl Output for OsgtOutput {
     }
     fn path(&self) -> &Path {
         &self.path
+    }
+    fn add_estimate(&self, settings: &DomeSettings, est: &mut Estimate) {
+        let v = settings.dome.vertex_count();
+        est.add("scene", v * budget::OSGT_BYTES_PER_VERTEX);
     }
     fn refuse(&self, settings: &DomeSettings, _parts: &Parts) -> Result<(), Error> {
         if settings.texture.is_some() {

@@ -6,6 +6,8 @@ use crate::error::Error;
 use crate::export::png;
 use crate::export::stage::{Target, Transaction};
 use crate::pipeline::assemble::Assembled;
+use crate::pipeline::budget::{self, Estimate};
+use crate::pipeline::settings::DomeSettings;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -24,6 +26,13 @@ impl Output for PreviewOutput {
     }
     fn path(&self) -> &Path {
         &self.path
+    }
+    fn add_estimate(&self, _settings: &DomeSettings, est: &mut Estimate) {
+        let n = self.side as u64 * self.side as u64;
+        est.add(
+            format!("preview {0}x{0}", self.side),
+            n * budget::PREVIEW_BYTES_PER_PIXEL,
+        );
     }
     fn stage(
         &self,

@@ -51,6 +51,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 pub mod animate;
+mod estimate;
 mod folder;
 mod frame;
 mod frame_outputs;
@@ -59,6 +60,7 @@ pub mod preview_animation;
 mod sequence;
 mod sweep;
 
+pub use estimate::estimate;
 pub use folder::*;
 pub use frame_outputs::{is_any_frame_name, is_frame_file_name, FrameOutputs, FILES_KEY};
 pub use max_error::{
