@@ -1647,3 +1647,12 @@ fn every_readme_recipe_runs() {
         "only {scripts} job-script recipes found in README's Recipes section"
     );
 }
+
+/// README.md is the manual a new user reads first: at most 350 lines (the rest lives in
+/// docs/, which it links).
+#[test]
+fn the_readme_stays_a_manual_of_at_most_350_lines() {
+    let lines = read("README.md").lines().count();
+    println!("README.md: {lines} lines");
+    assert!(lines <= 350, "README.md has {lines} lines; move detail into docs/");
+}
