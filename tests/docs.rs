@@ -1654,5 +1654,8 @@ fn every_readme_recipe_runs() {
 fn the_readme_stays_a_manual_of_at_most_350_lines() {
     let lines = read("README.md").lines().count();
     println!("README.md: {lines} lines");
-    assert!(lines <= 350, "README.md has {lines} lines; move detail into docs/");
+    assert!(
+        lines <= 350,
+        "README.md has {lines} lines; move detail into docs/"
+    );
 }

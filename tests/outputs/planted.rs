@@ -213,6 +213,19 @@ fn reads_are_bounded_by_what_domegen_writes() {
         d,
         &["frame-0009.glb", "larger than"],
     );
+    // Without --resume the run would replace the frame: a file no domegen run could
+    // have written is not replaced either, in this folder or in a fresh one.
+    refused(&tl("seq", &[]), d, &["frame-0009.glb", "larger than"]);
+    assert_eq!(std::fs::metadata(&frame).unwrap().len(), 6 << 30);
+    let fresh = d.join("fresh");
+    std::fs::create_dir(&fresh).unwrap();
+    let stray = fresh.join("frame-0002.glb");
+    std::fs::File::create(&stray)
+        .unwrap()
+        .set_len(6 << 30)
+        .unwrap();
+    refused(&tl("fresh", &[]), d, &["frame-0002.glb", "larger than"]);
+    assert_eq!(std::fs::metadata(&stray).unwrap().len(), 6 << 30);
     std::fs::remove_file(&frame).unwrap();
     let m = seq.join("manifest.json");
     std::fs::File::create(&m).unwrap().set_len(6 << 30).unwrap();
@@ -761,12 +774,28 @@ fn random_sequences_over_planted_files_lose_nothing() {
         ),
         ("--animate-encoding", &["float", "snorm16", "bad"]),
         ("--max-memory", &["1G", "1K"]),
+        ("--preview", &[]),
+        ("--preview-size", &["16", "32", "8"]),
+        ("--env", &["exr", "hdr", "png"]),
+        ("--env-width", &["16", "32", "7"]),
+        ("--osgt", &[]),
+        (
+            "--preview-animation",
+            &[
+                "day.png",
+                "seq/day.png",
+                "seq/frame-0002.png",
+                "seq/manifest.json",
+            ],
+        ),
     ];
     let plantable = [
         ".domegen.lock",
         "frame-0006.glb",
         "frame-0002.glb",
         "manifest.json",
+        "frame-0006.png",
+        "frame-0002.exr",
     ];
     let kinds = [
         Planted::LinkToPrecious,

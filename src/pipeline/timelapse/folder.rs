@@ -57,13 +57,33 @@ pub(super) fn read_in_folder(
     name: &str,
     max: u64,
 ) -> Result<Option<Vec<u8>>, Error> {
-    safe_fs::read_bounded(&folder.at(name), max).map_err(|why| Error::OutputPath {
+    safe_fs::read_bounded(&folder.at(name), max).map_err(|why| untouched(folder, name, why))
+}
+
+/// A file of a sequence folder that domegen refuses to read or replace.
+fn untouched(folder: &Folder, name: &str, why: safe_fs::ReadRefusal) -> Error {
+    Error::OutputPath {
         path: folder.shown_at(name),
         why: format!(
             "{why}; domegen leaves it untouched: remove it, or choose another {}",
             crate::error::Parameter::OutDir.mention()
         ),
-    })
+    }
+}
+
+/// Refuses, unread, a file under one of the sequence's names that no domegen run could
+/// have written there (larger than `max` bytes, or not a regular file): it is not
+/// domegen's to replace.
+pub(super) fn check_replaceable_size(folder: &Folder, name: &str, max: u64) -> Result<(), Error> {
+    match safe_fs::open_regular(&folder.at(name)) {
+        Ok(Some((_, len))) if len > max => Err(untouched(
+            folder,
+            name,
+            safe_fs::ReadRefusal::TooLarge { len, max },
+        )),
+        Ok(_) => Ok(()),
+        Err(why) => Err(untouched(folder, name, why)),
+    }
 }
 
 /// Whether `bytes` hold a complete dome of this frame: it parses as glTF, its mesh

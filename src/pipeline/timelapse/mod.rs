@@ -390,8 +390,10 @@ fn run_with(
     };
     // Over a different sequence (--overwrite), an existing file under a frame's name
     // is replaced only if it is a file of that sequence as its manifest recorded it.
-    if let Some(replacing) = &state.replacing {
-        sweep::check_replaceable(&frames, replacing)?;
+    // Otherwise a file there that no run of domegen could have written is refused too.
+    match &state.replacing {
+        Some(replacing) => sweep::check_replaceable(&frames, replacing)?,
+        None => sweep::check_sizes(&frames)?,
     }
     let bar = progress_bar(sequence, options);
     let mut results: Vec<FrameResult> = pool.install(|| {

@@ -49,6 +49,24 @@ pub(super) fn check_replaceable(frames: &Frames<'_>, replacing: &Replacing) -> R
     Ok(())
 }
 
+/// Refuses, before any work, a file under a name this shard writes that is larger than
+/// any domegen writes under that name (a user's file, however named, is not replaced).
+pub(super) fn check_sizes(frames: &Frames<'_>) -> Result<(), Error> {
+    let vertices = frames.mesh.vertex_count();
+    for f in frames.sequence.frames() {
+        if !frames.options.shard.owns(f.index) {
+            continue;
+        }
+        let (glb, _) = &frames.glb[f.index];
+        check_replaceable_size(frames.folder, glb, frames.max_frame)?;
+        for (name, _) in &frames.files[f.index] {
+            let max = frames.options.frame_outputs.max_bytes(name, vertices);
+            check_replaceable_size(frames.folder, name, max)?;
+        }
+    }
+    Ok(())
+}
+
 /// Adds to `tx` the removal of the replaced sequence's files that this one does not
 /// write, each only if it still verifies; returns the files named like frame files
 /// that are left in place.
