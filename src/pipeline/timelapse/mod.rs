@@ -51,6 +51,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 pub mod animate;
+mod estimate;
 mod folder;
 mod frame;
 mod frame_outputs;
@@ -59,6 +60,7 @@ pub mod preview_animation;
 mod sequence;
 mod sweep;
 
+pub use estimate::estimate;
 pub use folder::*;
 pub use frame_outputs::{is_any_frame_name, is_frame_file_name, FrameOutputs, FILES_KEY};
 pub use max_error::{
@@ -388,8 +390,10 @@ fn run_with(
     };
     // Over a different sequence (--overwrite), an existing file under a frame's name
     // is replaced only if it is a file of that sequence as its manifest recorded it.
-    if let Some(replacing) = &state.replacing {
-        sweep::check_replaceable(&frames, replacing)?;
+    // Otherwise a file there that no run of domegen could have written is refused too.
+    match &state.replacing {
+        Some(replacing) => sweep::check_replaceable(&frames, replacing)?,
+        None => sweep::check_sizes(&frames)?,
     }
     let bar = progress_bar(sequence, options);
     let mut results: Vec<FrameResult> = pool.install(|| {
