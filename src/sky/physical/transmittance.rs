@@ -216,11 +216,8 @@ mod tests {
     fn spectral_texels_match_the_exponential_path() {
         let atm = Atmosphere::new(3.0, 300.0, 0.1, 0.0, 16);
         let k = crate::sky::physical::Quality::Default.knobs();
-        let plain = TransmittanceTable::new(
-            k.transmittance_mu,
-            k.transmittance_r,
-            k.transmittance_steps,
-        );
+        let plain =
+            TransmittanceTable::new(k.transmittance_mu, k.transmittance_r, k.transmittance_steps);
         let spectral = plain.clone().with_spectrum(&atm);
         let (mut a, mut b) = ([0.0; MAX_BINS], [0.0; MAX_BINS]);
         for &(h, mu) in &[
