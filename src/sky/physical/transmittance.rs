@@ -24,7 +24,7 @@ use super::spectrum::MAX_BINS;
 
 /// `√(r_top² − r_bottom²)` (m): the length of the horizon ray from the ground to the
 /// top (checked against the radii in the tests).
-const H_TOP_M: f64 = 1_132_254.388_377_452_9;
+const H_TOP_M: f64 = 1_132_254.388_377_453;
 
 #[inline(always)]
 fn h_top() -> f64 {
