@@ -160,17 +160,28 @@ impl Frames<'_> {
         }
     }
 
+    /// The frame's dome, assembled with `parts` (the sequence's, [`Self::parts`]) and
+    /// the frame's extras.
+    fn assemble<'s>(
+        &'s self,
+        frame: &FrameTime,
+        sky: &'s dyn SkyModel,
+        parts: &'s Parts,
+    ) -> Result<crate::pipeline::assemble::Assembled<'s>, Error> {
+        assemble(
+            sky,
+            self.mesh,
+            self.settings,
+            parts,
+            self.extras(frame, sky),
+        )
+    }
+
     /// Assembles the frame's dome once and stages its files: the other files through
     /// their outputs, then the `.glb`, recording their SHA-256 and its BIN chunk's.
     fn write(&self, frame: &FrameTime, sky: &dyn SkyModel) -> Result<FrameResult, Error> {
         let parts = self.parts();
-        let mut dome = assemble(
-            sky,
-            self.mesh,
-            self.settings,
-            &parts,
-            self.extras(frame, sky),
-        )?;
+        let mut dome = self.assemble(frame, sky, &parts)?;
         let mut tx = Transaction::without_sync().hashing();
         let mut files = Vec::new();
         for (name, target) in &self.files[frame.index] {
@@ -235,14 +246,7 @@ impl Frames<'_> {
             }
         }
         let parts = self.parts();
-        let dome = assemble(
-            sky,
-            self.mesh,
-            self.settings,
-            &parts,
-            self.extras(frame, sky),
-        )?;
-        Ok(Some(dome.preview(side)?))
+        Ok(Some(self.assemble(frame, sky, &parts)?.preview(side)?))
     }
 
     /// Settles the frames of other shards ([`FrameStatus::Missing`]): present if their

@@ -20,30 +20,41 @@ fn is_recorded(name: &str, bytes: &[u8], recorded: &str) -> bool {
     }
 }
 
+/// The names of the files this shard writes (each owned frame's `.glb`, then its other
+/// files), each with the most bytes domegen writes under it.
+fn owned_names<'a>(frames: &'a Frames<'_>) -> impl Iterator<Item = (&'a String, u64)> + 'a {
+    let vertices = frames.mesh.vertex_count();
+    frames
+        .sequence
+        .frames()
+        .iter()
+        .filter(|f| frames.options.shard.owns(f.index))
+        .flat_map(move |f| {
+            let (glb, _) = &frames.glb[f.index];
+            std::iter::once((glb, frames.max_frame)).chain(frames.files[f.index].iter().map(
+                move |(name, _)| (name, frames.options.frame_outputs.max_bytes(name, vertices)),
+            ))
+        })
+}
+
 /// Refuses, before any work, a file in the way of one this shard writes that is not a
 /// file of the sequence the folder holds.
 pub(super) fn check_replaceable(frames: &Frames<'_>, replacing: &Replacing) -> Result<(), Error> {
     let (old, old_max) = replacing;
-    for f in frames.sequence.frames() {
-        if !frames.options.shard.owns(f.index) {
+    for (name, _) in owned_names(frames) {
+        let Some(bytes) = read_in_folder(frames.folder, name, *old_max)? else {
             continue;
-        }
-        let names = std::iter::once(&frames.glb[f.index]).chain(&frames.files[f.index]);
-        for (name, _) in names {
-            let Some(bytes) = read_in_folder(frames.folder, name, *old_max)? else {
-                continue;
-            };
-            let listed = old.iter().find(|(n, _)| n == name);
-            if !listed.is_some_and(|(_, h)| is_recorded(name, &bytes, h)) {
-                return Err(Error::OutputPath {
-                    path: frames.folder.shown_at(name),
-                    why: format!(
-                        "is not a frame of the sequence this folder holds (its manifest does not list it, or its content differs), so {} does not replace it: move it away, or choose another {}",
-                        crate::error::Parameter::Overwrite.mention(),
-                        crate::error::Parameter::OutDir.mention()
-                    ),
-                });
-            }
+        };
+        let listed = old.iter().find(|(n, _)| n == name);
+        if !listed.is_some_and(|(_, h)| is_recorded(name, &bytes, h)) {
+            return Err(Error::OutputPath {
+                path: frames.folder.shown_at(name),
+                why: format!(
+                    "is not a frame of the sequence this folder holds (its manifest does not list it, or its content differs), so {} does not replace it: move it away, or choose another {}",
+                    crate::error::Parameter::Overwrite.mention(),
+                    crate::error::Parameter::OutDir.mention()
+                ),
+            });
         }
     }
     Ok(())
@@ -52,19 +63,7 @@ pub(super) fn check_replaceable(frames: &Frames<'_>, replacing: &Replacing) -> R
 /// Refuses, before any work, a file under a name this shard writes that is larger than
 /// any domegen writes under that name (a user's file, however named, is not replaced).
 pub(super) fn check_sizes(frames: &Frames<'_>) -> Result<(), Error> {
-    let vertices = frames.mesh.vertex_count();
-    for f in frames.sequence.frames() {
-        if !frames.options.shard.owns(f.index) {
-            continue;
-        }
-        let (glb, _) = &frames.glb[f.index];
-        check_replaceable_size(frames.folder, glb, frames.max_frame)?;
-        for (name, _) in &frames.files[f.index] {
-            let max = frames.options.frame_outputs.max_bytes(name, vertices);
-            check_replaceable_size(frames.folder, name, max)?;
-        }
-    }
-    Ok(())
+    owned_names(frames).try_for_each(|(name, max)| check_replaceable_size(frames.folder, name, max))
 }
 
 /// Adds to `tx` the removal of the replaced sequence's files that this one does not
